@@ -229,6 +229,63 @@ double *wg_checknumbers(lua_State *L, int idx, const char *what, int *len, const
 
 /* {====================================================================== options */
 
+/* {====================================================================== deprecated names */
+
+/* The one table of renamed option keys: {functions, old, new}, where `functions` is a prefix
+ * of the Lua names of the functions the rename applies to ("wagner.cont." for all of
+ * continuation, "" for every function). An old key is accepted wherever its new key is, read as
+ * the new one, and warned about once per process and function (docs/api.md, "Names"). Old names
+ * keep working for one release. */
+static const char *const renamed[][3] = {
+    {"wagner.cont.", "max_newton", "max_iter"},
+    {"wagner.cont.", "newton_tol", "tol"},
+    {NULL, NULL, NULL},
+};
+
+static int renamed_applies(int i, const char *fname) {
+  return strncmp(fname, renamed[i][0], strlen(renamed[i][0])) == 0;
+}
+
+static const char *renamed_new(const char *old, const char *fname) {
+  for (int i = 0; renamed[i][0] != NULL; i++)
+    if (renamed_applies(i, fname) && strcmp(renamed[i][1], old) == 0) return renamed[i][2];
+  return NULL;
+}
+
+static const char *renamed_old(const char *new_, const char *fname, int *from) {
+  for (int i = *from; renamed[i][0] != NULL; i++)
+    if (renamed_applies(i, fname) && strcmp(renamed[i][2], new_) == 0) {
+      *from = i + 1;
+      return renamed[i][1];
+    }
+  return NULL;
+}
+
+void wg_deprecated(lua_State *L, const char *fname, const char *old, const char *new_) {
+  lua_getfield(L, LUA_REGISTRYINDEX, "wagner.deprecated");
+  if (!lua_istable(L, -1)) {
+    lua_pop(L, 1);
+    lua_newtable(L);
+    lua_pushvalue(L, -1);
+    lua_setfield(L, LUA_REGISTRYINDEX, "wagner.deprecated");
+  }
+  lua_pushfstring(L, "%s\n%s", fname, old);
+  if (lua_rawget(L, -2) == LUA_TNIL) {
+    lua_pop(L, 1);
+    lua_pushfstring(L, "%s\n%s", fname, old);
+    lua_pushboolean(L, 1);
+    lua_rawset(L, -3);
+    fprintf(stderr, "%s: warning: '%s' is deprecated, use '%s' (the old name goes in the next "
+                    "release)\n", fname, old, new_);
+    fflush(stderr);
+  } else {
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+}
+
+/* }====================================================================== */
+
 void wg_checkoptions(lua_State *L, int idx, const char *fname, const char *const allowed[]) {
   if (lua_isnoneornil(L, idx)) return;
   if (!lua_istable(L, idx))
@@ -242,6 +299,9 @@ void wg_checkoptions(lua_State *L, int idx, const char *fname, const char *const
       const char *k = lua_tostring(L, -1);
       for (int i = 0; allowed[i] != NULL; i++)
         if (strcmp(k, allowed[i]) == 0) ok = 1;
+      const char *nk = ok ? NULL : renamed_new(k, fname);
+      for (int i = 0; nk != NULL && allowed[i] != NULL; i++)
+        if (strcmp(nk, allowed[i]) == 0) ok = 1;
     }
     if (!ok) {
       luaL_Buffer b;
@@ -259,13 +319,30 @@ void wg_checkoptions(lua_State *L, int idx, const char *fname, const char *const
   }
 }
 
-static int getopt_field(lua_State *L, int idx, const char *key) {
+/* opt[key] pushed, or the value of a deprecated name of key (warned once); both given is an
+ * error naming the two. */
+static int getopt_field(lua_State *L, int idx, const char *key, const char *fname) {
   if (lua_isnoneornil(L, idx)) return LUA_TNIL;
-  return lua_getfield(L, idx, key); /* caller pops */
+  int t = lua_getfield(L, idx, key); /* caller pops */
+  int from = 0;
+  const char *old;
+  while ((old = renamed_old(key, fname, &from)) != NULL) {
+    int t2 = lua_getfield(L, idx, old);
+    if (t2 == LUA_TNIL) {
+      lua_pop(L, 1);
+      continue;
+    }
+    if (t != LUA_TNIL)
+      wg_error(L, fname, "options '%s' and '%s' (its deprecated name) are both given", key, old);
+    wg_deprecated(L, fname, old, key);
+    lua_remove(L, -2);
+    t = t2;
+  }
+  return t;
 }
 
 int wg_optbool(lua_State *L, int idx, const char *key, int def, const char *fname) {
-  int t = getopt_field(L, idx, key);
+  int t = getopt_field(L, idx, key, fname);
   if (t == LUA_TNIL) {
     if (!lua_isnoneornil(L, idx)) lua_pop(L, 1);
     return def;
@@ -278,7 +355,7 @@ int wg_optbool(lua_State *L, int idx, const char *key, int def, const char *fnam
 }
 
 double wg_optnumber(lua_State *L, int idx, const char *key, double def, const char *fname) {
-  int t = getopt_field(L, idx, key);
+  int t = getopt_field(L, idx, key, fname);
   if (t == LUA_TNIL) {
     if (!lua_isnoneornil(L, idx)) lua_pop(L, 1);
     return def;
@@ -293,7 +370,7 @@ double wg_optnumber(lua_State *L, int idx, const char *key, double def, const ch
 
 lua_Integer wg_optinteger(lua_State *L, int idx, const char *key, lua_Integer def,
                           const char *fname) {
-  int t = getopt_field(L, idx, key);
+  int t = getopt_field(L, idx, key, fname);
   if (t == LUA_TNIL) {
     if (!lua_isnoneornil(L, idx)) lua_pop(L, 1);
     return def;

@@ -79,6 +79,12 @@ void wg_push_perstate(lua_State *L, const double *v, int n, int names);
 /* Checks that every key of the table at idx is one of `allowed` (NULL-terminated); raises
  * "<fname>: unknown option 'x' (allowed: a, b, c)". A nil/none idx is accepted. */
 void wg_checkoptions(lua_State *L, int idx, const char *fname, const char *const allowed[]);
+/* The options readers below and wg_checkoptions also accept the deprecated names of a key
+ * listed in l_util.c's `renamed` table (read as the new key, warned once per process and
+ * function through wg_deprecated; both names given is an error). */
+/* One warning on stderr per process, function and old name:
+ * "<fname>: warning: 'old' is deprecated, use 'new' ...". Also core.deprecated(fn, old, new). */
+void wg_deprecated(lua_State *L, const char *fname, const char *old, const char *new_);
 /* opt.key as boolean (absent -> def). */
 int wg_optbool(lua_State *L, int idx, const char *key, int def, const char *fname);
 /* opt.key as number (absent -> def). */

@@ -26,6 +26,15 @@
 
 static int core_blas_default_done = 0;
 
+/* core.deprecated(fn, old, new): the one deprecation warning (once per process, function and
+ * old name), shared by the C binding and the Lua layer. */
+static int l_deprecated(lua_State *L) {
+  const char *fn = luaL_checkstring(L, 1), *old = luaL_checkstring(L, 2),
+             *new_ = luaL_checkstring(L, 3);
+  wg_deprecated(L, fn, old, new_);
+  return 0;
+}
+
 int luaopen_wagner_core(lua_State *L) {
   /* Our matrices are small: one BLAS thread unless the user asks for more (OPENBLAS_NUM_THREADS
    * in the environment, or wagner.mat.blas_threads(n)). Done once per process. */
@@ -60,6 +69,8 @@ int luaopen_wagner_core(lua_State *L) {
   wg_open_rbf(L, core);
   wg_open_rom(L, core);
 
+  lua_pushcfunction(L, l_deprecated);
+  lua_setfield(L, core, "deprecated");
   lua_pushstring(L, WG_VERSION);
   lua_setfield(L, core, "version");
   return 1;
