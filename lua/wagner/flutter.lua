@@ -4,6 +4,8 @@
 -- atmosphere, matched points, or a Nastran-like deck) and wraps the result.
 local core = require "wagner.core"
 local json = require "wagner.json"
+local check = require "wagner.check"
+local files = require "wagner.files"
 
 local flutter = {}
 local atmosphere = {}
@@ -15,45 +17,17 @@ atmosphere.isa = core.atmosphere.isa
 
 -- {=== helpers
 
--- Errors are raised without a position inside this module; the public functions re-raise
--- them at the caller's line (entry()).
-local function fail(fn, fmt, ...)
-  error(fn .. ": " .. string.format(fmt, ...), 0)
-end
+-- Errors are raised without a position inside this module (check.fail); the public functions
+-- re-raise them at the caller's line (check.entry).
+local fail, entry = check.fail, check.entry
 
-local function entry(f, ...)
-  local ok, r = pcall(f, ...)
-  if ok then return r end
-  if type(r) == "string" then r = r:gsub("^[^\n]-flutter%.lua:%d+: ", "") end
-  error(r, 3)
-end
+local function tolist(x, what, fn) return check.numbers(fn, x, what, 0) end
 
-local function tolist(x, what, fn)
-  if x == nil then return nil end
-  if type(x) == "number" then return { x } end
-  if core.mat.is_matrix(x) then return x:tolist() end
-  if type(x) == "table" then
-    for i, v in ipairs(x) do
-      if type(v) ~= "number" then fail(fn, "'%s'[%d] must be a number, got %s", what, i, type(v)) end
-    end
-    return x
-  end
-  fail(fn, "'%s' must be a number, a list of numbers or a vector, got %s", what, type(x))
-end
-
-local function check_keys(t, allowed, fn)
-  for k in pairs(t) do
-    if not allowed[k] then
-      local names = {}
-      for a in pairs(allowed) do names[#names + 1] = a end
-      table.sort(names)
-      fail(fn, "unknown option '%s' (allowed: %s)", tostring(k), table.concat(names, ", "))
-    end
-  end
-end
+local function check_keys(t, allowed, fn) check.options(fn, t, 2, allowed, 0) end
 
 local solver_opts = { nmodes = true, max_iter = true, tol = true, k_min = true, corr_min = true,
                       max_refine = true, cross_tol = true, partial = true, strict = true }
+local lua_opts = { warn = true } -- read here, not passed to the solver
 local path_opts = { V = true, q = true, rho = true, mach = true, altitude = true, points = true, k = true }
 
 -- The flight path {V =, rho =, mach =} from the options (see the reference of wagner.flutter.pk).
@@ -124,11 +98,26 @@ Result.__index = Result
 Result.__name = "wagner.FlutterResult"
 debug.getregistry()["wagner.FlutterResult"] = Result -- so help() and the reference find it
 
-local function wrap(raw, model_info, fn)
+-- The roots that are already unstable at the first point of a p or p-k path: flutter (or
+-- divergence) lies below the path's start, and a crossing-free result would mislead.
+local function unstable_at_start(r)
+  local out = {}
+  if r.method == "k" or r.npts < 1 then return out end
+  for j, m in ipairs(r.modes) do
+    local s = m.s(1)
+    local sig, mag = s.re, s:abs()
+    if sig == sig and sig > 1e-9 * math.max(mag, 1e-300) then out[#out + 1] = { mode = j, g = m.g(1), re = sig } end
+  end
+  return out
+end
+
+local function wrap(raw, model_info, fn, warn)
   local r = setmetatable(raw, Result)
   r.model = model_info
+  r.param = "V"
   r.flutter = {}
   for _, c in ipairs(r.crossings) do
+    c.p = c.V -- the settled name of the parameter's value (docs/names.md), V its own name
     if c.kind == "flutter" then r.flutter[#r.flutter + 1] = c end
   end
   if r.method == "k" then -- the k list is no speed order: the first flutter is the slowest
@@ -148,6 +137,20 @@ local function wrap(raw, model_info, fn)
     if r.method ~= "k" then m.q = 0.5 * m.rho:emul(m.V:epow(2)) end
   end
   r.fn = fn
+  r.status = r.error and "stopped" or "ok"
+  r.reason = r.error or ""
+  r.warnings = r.warnings or {}
+  if not r.loaded then
+    for _, u in ipairs(unstable_at_start(r)) do
+      r.warnings[#r.warnings + 1] = string.format(
+        "mode %d is already unstable at the first point (V = %.6g, g = %.4g): flutter or divergence lies below the path's start",
+        u.mode, r.modes[u.mode].V(1), u.g)
+    end
+    if warn ~= false then
+      for _, w in ipairs(r.warnings) do io.stderr:write(fn, ": warning: ", w, "\n") end
+    end
+  end
+  r.loaded = nil
   return r
 end
 
@@ -170,23 +173,163 @@ local csv_cols = { "point", "mode", "V", "rho", "mach", "q", "f", "omega", "g", 
 
 --- r:csv(path): writes the V-g / V-f (or root-locus: re, im) data, one row per point and mode.
 function Result:csv(path)
-  if type(path) ~= "string" then
-    error("FlutterResult:csv: bad argument #1: file name expected, got " .. type(path), 2)
-  end
-  local f, err = io.open(path, "w")
-  if not f then error("FlutterResult:csv: cannot write '" .. path .. "' (" .. tostring(err) .. ")", 2) end
-  f:write(table.concat(csv_cols, ","), "\n")
+  local lines = { table.concat(csv_cols, ",") }
   for _, row in ipairs(self:rows()) do
     local cells = {}
     for i, c in ipairs(csv_cols) do
       local v = row[c]
       cells[i] = math.type(v) == "integer" and tostring(v) or string.format("%.12g", v)
     end
-    f:write(table.concat(cells, ","), "\n")
+    lines[#lines + 1] = table.concat(cells, ",")
   end
-  f:close()
+  files.write(path, table.concat(lines, "\n") .. "\n", "FlutterResult:csv")
   return path
 end
+
+-- {=== to_table / from_table / save / load
+
+local FORMAT, VERSION = "wagner-flutter", 1
+local vec_fields = { "V", "rho", "mach", "k", "g", "iterations" }
+
+-- numbers that JSON cannot hold are written as the strings "nan", "inf", "-inf"
+local function num_out(x)
+  if x ~= x then return "nan" end
+  if x == math.huge then return "inf" end
+  if x == -math.huge then return "-inf" end
+  return x
+end
+local function num_in(x, fn, what)
+  if type(x) == "number" then return x end
+  if x == "nan" then return 0 / 0 end
+  if x == "inf" then return math.huge end
+  if x == "-inf" then return -math.huge end
+  fail(fn, "%s must be a number, got %s", what, check.show(x))
+end
+
+local function list_of(v, n, fn, what)
+  if type(v) ~= "table" or #v ~= n then
+    fail(fn, "%s must be a list of %d numbers, got %s", what, n, type(v) == "table" and ("a list of " .. #v) or check.show(v))
+  end
+  return v
+end
+
+--- r:to_table() -> the result as plain data (numbers, strings, lists), what r:save writes.
+function Result:to_table()
+  local t = { format = FORMAT, version = VERSION, method = self.method, param = self.param,
+              n = self.n, nmodes = self.nmodes, npts = self.npts, status = self.status,
+              reason = self.reason, error = self.error, model = {}, invacuo = {}, crossings = {},
+              lost = {}, warnings = {}, modes = {} }
+  for k, v in pairs(self.model or {}) do t.model[k] = type(v) == "number" and num_out(v) or v end
+  for i, v in ipairs(self.invacuo) do t.invacuo[i] = num_out(v) end
+  for i, c in ipairs(self.crossings) do
+    t.crossings[i] = { mode = c.mode, kind = c.kind, t = c.t, V = c.V, rho = c.rho, mach = c.mach,
+                       q = c.q, k = c.k, omega = c.omega, f = c.f }
+  end
+  for i, l in ipairs(self.lost) do t.lost[i] = { mode = l.mode, point = l.point, reason = l.reason } end
+  for i, w in ipairs(self.warnings) do t.warnings[i] = w end
+  for j, m in ipairs(self.modes) do
+    local e = {}
+    for _, f in ipairs(vec_fields) do
+      local v = {}
+      for i = 1, self.npts do v[i] = num_out(m[f](i)) end
+      e[f] = v
+    end
+    e.s_re, e.s_im = {}, {}
+    for i = 1, self.npts do
+      local z = m.s(i)
+      e.s_re[i], e.s_im[i] = num_out(z.re), num_out(z.im)
+    end
+    e.shapes_re, e.shapes_im = {}, {} -- column-major, n x npts
+    for i = 1, self.npts do
+      for r = 1, self.n do
+        local z = m.shapes(r, i)
+        e.shapes_re[#e.shapes_re + 1], e.shapes_im[#e.shapes_im + 1] = num_out(z.re), num_out(z.im)
+      end
+    end
+    t.modes[j] = e
+  end
+  return t
+end
+
+local function from_table(t, fn)
+  if type(t) ~= "table" then fail(fn, "bad argument #1 (table expected, got %s)", check.show(t)) end
+  if t.format ~= FORMAT then fail(fn, "not a flutter result (format %s, expected \"%s\")", check.show(t.format), FORMAT) end
+  if t.version ~= VERSION then fail(fn, "version %s of the flutter result format is not known (this is version %d)", check.show(t.version), VERSION) end
+  if t.method ~= "p" and t.method ~= "pk" and t.method ~= "k" then fail(fn, "method must be \"p\", \"pk\" or \"k\", got %s", check.show(t.method)) end
+  for _, k in ipairs { "n", "nmodes", "npts" } do
+    if math.type(t[k]) ~= "integer" or t[k] < 0 then fail(fn, "'%s' must be an integer >= 0, got %s", k, check.show(t[k])) end
+  end
+  local n, nm, np = t.n, t.nmodes, t.npts
+  if type(t.modes) ~= "table" or #t.modes ~= nm then fail(fn, "'modes' must be a list of nmodes = %d entries", nm) end
+  local raw = { method = t.method, n = n, nmodes = nm, npts = np, invacuo = {}, modes = {}, crossings = {},
+                lost = {}, warnings = {}, error = t.error, loaded = true }
+  for i, v in ipairs(list_of(t.invacuo, nm, fn, "'invacuo'")) do raw.invacuo[i] = num_in(v, fn, "invacuo[" .. i .. "]") end
+  for j, e in ipairs(t.modes) do
+    if type(e) ~= "table" then fail(fn, "modes[%d] must be a table", j) end
+    local m = {}
+    for _, f in ipairs(vec_fields) do
+      local v = core.mat.zeros(np, 1)
+      for i, x in ipairs(list_of(e[f], np, fn, string.format("modes[%d].%s", j, f))) do
+        v:set(i, num_in(x, fn, string.format("modes[%d].%s[%d]", j, f, i)))
+      end
+      m[f] = v
+    end
+    local sre = list_of(e.s_re, np, fn, string.format("modes[%d].s_re", j))
+    local sim = list_of(e.s_im, np, fn, string.format("modes[%d].s_im", j))
+    local sv = core.mat.zeros(np, 1, "complex")
+    for i = 1, np do sv:set(i, core.complex(num_in(sre[i], fn, "s_re"), num_in(sim[i], fn, "s_im"))) end
+    m.s = sv
+    local hre = list_of(e.shapes_re, n * np, fn, string.format("modes[%d].shapes_re", j))
+    local him = list_of(e.shapes_im, n * np, fn, string.format("modes[%d].shapes_im", j))
+    local sh = core.mat.zeros(n, np, "complex")
+    for i = 1, np do
+      for r = 1, n do
+        local idx = (i - 1) * n + r
+        sh:set(r, i, core.complex(num_in(hre[idx], fn, "shapes_re"), num_in(him[idx], fn, "shapes_im")))
+      end
+    end
+    m.shapes = sh
+    raw.modes[j] = m
+  end
+  for i, c in ipairs(type(t.crossings) == "table" and t.crossings or {}) do
+    if type(c) ~= "table" then fail(fn, "crossings[%d] must be a table", i) end
+    local x = {}
+    for _, k in ipairs { "t", "V", "rho", "mach", "q", "k", "omega", "f" } do x[k] = num_in(c[k], fn, string.format("crossings[%d].%s", i, k)) end
+    if math.type(c.mode) ~= "integer" or c.mode < 1 or c.mode > nm then fail(fn, "crossings[%d].mode must be a mode number in [1, %d]", i, nm) end
+    if c.kind ~= "flutter" and c.kind ~= "restabilisation" then fail(fn, "crossings[%d].kind must be \"flutter\" or \"restabilisation\"", i) end
+    x.mode, x.kind = c.mode, c.kind
+    raw.crossings[i] = x
+  end
+  for i, l in ipairs(type(t.lost) == "table" and t.lost or {}) do
+    raw.lost[i] = { mode = l.mode, point = l.point, reason = tostring(l.reason) }
+  end
+  for i, w in ipairs(type(t.warnings) == "table" and t.warnings or {}) do raw.warnings[i] = tostring(w) end
+  local model = {}
+  for k, v in pairs(type(t.model) == "table" and t.model or {}) do
+    model[k] = (v == "nan" or v == "inf" or v == "-inf") and num_in(v, fn, "model." .. k) or v
+  end
+  local fname = ({ p = "wagner.flutter.p", pk = "wagner.flutter.pk", k = "wagner.flutter.k" })[t.method]
+  return wrap(raw, model, fname, false)
+end
+
+--- wagner.flutter.from_table(t) -> FlutterResult, from r:to_table()'s plain data (checked).
+function flutter.from_table(t)
+  return entry(from_table, t, "wagner.flutter.from_table")
+end
+
+--- r:save(path): the result as JSON (r:to_table()); wagner.flutter.load(path) reads it back.
+function Result:save(path)
+  return files.write(path, json.encode(self:to_table()), "FlutterResult:save")
+end
+
+--- wagner.flutter.load(path) -> FlutterResult, from a file written by r:save.
+function flutter.load(path)
+  local fn = "wagner.flutter.load"
+  local t = files.read_json(path, fn)
+  return entry(from_table, t, fn)
+end
+
+-- }===
 
 --- r:summary() -> the headline figures as a plain table (what --json scripts print).
 function Result:summary()
@@ -205,6 +348,11 @@ function Result:summary()
     s.flutter_k = first.k
   end
   if self.error then s.error = self.error end
+  s.status = self.status
+  if #self.warnings > 0 then
+    s.warnings = {}
+    for i, w in ipairs(self.warnings) do s.warnings[i] = w end
+  end
   if #self.lost > 0 then
     s.lost = {}
     for i, l in ipairs(self.lost) do s.lost[i] = { mode = l.mode, point = l.point, reason = l.reason } end
@@ -229,6 +377,7 @@ local method_names = { p = "p-method", pk = "p-k", k = "k-method" }
 function Result:__tostring()
   local out = { string.format("wagner.FlutterResult: %s, %d modes, %d points%s", method_names[self.method],
     self.nmodes, self.npts, self.error and (" (stopped: " .. self.error .. ")") or "") }
+  for _, w in ipairs(self.warnings) do out[#out + 1] = "  warning: " .. w end
   if #self.crossings == 0 then
     out[#out + 1] = "  no flutter crossing on the path"
   end
@@ -255,7 +404,9 @@ local function run(method, fn, model, o)
   local allowed = {}
   for k in pairs(solver_opts) do allowed[k] = true end
   for k in pairs(path_opts) do allowed[k] = true end
+  for k in pairs(lua_opts) do allowed[k] = true end
   check_keys(o, allowed, fn)
+  if o.warn ~= nil and type(o.warn) ~= "boolean" then fail(fn, "option 'warn' must be a boolean, got %s", check.show(o.warn)) end
   local sopts = { name = fn }
   for k in pairs(solver_opts) do sopts[k] = o[k] end
   local path
@@ -270,7 +421,7 @@ local function run(method, fn, model, o)
     path = build_path(model, o, fn)
   end
   local raw = core.flutter.solve(model, method, path, sopts)
-  return wrap(raw, model:info(), fn)
+  return wrap(raw, model:info(), fn, o.warn)
 end
 
 --- flutter.p(model, opts): the p-method on the model's time-domain state matrix.

@@ -13,7 +13,9 @@ halvings), cross_tol (1e-12), strict (false: a root that cannot be followed furt
 a heavily damped p-k root that has no oscillatory solution any more, is dropped from that point
 on, with r.lost = {{mode =, point =, reason =}} saying where and why, and the others go on;
 true: the solve stops there), partial (false: a solve that stops raises; true: it returns
-what it has, with r.error set). Errors name the speed and the mode, e.g.
+what it has, with r.error set and r.status = "stopped"), warn (true: warnings, such as a root
+already unstable at the path's first point, are printed on stderr as well as kept in
+r.warnings). Errors name the speed and the mode, e.g.
 "wagner.flutter.pk: p-k did not converge at V=212 m/s (...), mode 3, after 60 iterations".]]
 
 return {
@@ -44,6 +46,20 @@ velocities (Nastran's request for eigenvectors) are taken by magnitude. PK runs 
 several; PKNL uses the lists as matched points. REFC must be twice the model's bref; the Mach
 numbers must be among MKAERO1's.]] },
 
+  { name = "wagner.flutter.load", sig = "r = wagner.flutter.load(path)",
+    summary = "Reads a flutter result written by r:save (JSON, format wagner-flutter version 1).",
+    text = [[The file is checked as wagner.flutter.from_table checks a table; a truncated, foreign or
+newer file is refused with a message naming the fault.]] },
+  { name = "wagner.flutter.from_table", sig = "r = wagner.flutter.from_table(t)",
+    summary = "Rebuilds a FlutterResult from the plain data of r:to_table(), checking every field.",
+    text = "" },
+  { name = "FlutterResult:to_table", sig = "t = r:to_table()",
+    summary = "The result as plain data: format, version, method, param, n, nmodes, npts, status, reason, model, invacuo, crossings, lost, warnings, modes.",
+    text = [[modes[j] holds the lists V, rho, mach, k, g, iterations, s_re, s_im (npts each) and
+shapes_re, shapes_im (n x npts, column-major). Numbers JSON cannot hold are the strings "nan",
+"inf", "-inf". Derived vectors (omega, f, zeta, q) are not stored: from_table derives them.]] },
+  { name = "FlutterResult:save", sig = "r:save(path)",
+    summary = "Writes r:to_table() as JSON; wagner.flutter.load(path) reads it back bit for bit.", text = "" },
   { name = "FlutterResult:rows", sig = "rows = r:rows()",
     summary = "One table per point and mode: point, mode, V, rho, mach, q, f (Hz), omega (rad/s), g, zeta, k, re, im.",
     text = [[g is Nastran's damping (2 sigma / omega; for the k-method the artificial damping), g > 0
@@ -60,7 +76,11 @@ all, flutter and restabilisation (hump modes), with V, rho, mach, q, k, omega, f
     text = [[shapes holds the generalized-coordinate part of each root's eigenvector, scaled so the
 largest entry is 1.]] },
   { name = "FlutterResult:__tostring", sig = "print(r)",
-    summary = "The method, the sizes and every crossing on one line each.", text = "" },
+    summary = "The method, the sizes, the warnings and every crossing on one line each.",
+    text = [[Fields of a result: method ("p", "pk", "k"), param ("V": crossings carry the speed as
+both c.V and c.p, the settled name of a parameter's value), status ("ok", or "stopped" with
+partial = true), reason (why it stopped, "" when ok), warnings (a list of strings), crossings,
+flutter (the destabilising crossings in speed order), modes, lost, model.]] },
 
   { name = "wagner.cli.values", sig = "vals, rest = require(\"wagner.cli\").values(arg, {name = {default =, number = true}, ...})",
     summary = "Takes a script's value options (--name value) out of arg, with defaults and number checks; rest goes on to cli.parse.", text = "" },
