@@ -24,6 +24,8 @@
 
 #include <stdlib.h>
 
+#include "wagner/fileio.h"
+
 static int core_blas_default_done = 0;
 
 /* core.deprecated(fn, old, new): the one deprecation warning (once per process, function and
@@ -32,6 +34,18 @@ static int l_deprecated(lua_State *L) {
   const char *fn = luaL_checkstring(L, 1), *old = luaL_checkstring(L, 2),
              *new_ = luaL_checkstring(L, 3);
   wg_deprecated(L, fn, old, new_);
+  return 0;
+}
+
+/* core.write_file(path, text [, fn]): the whole file through wg_file_write (a temporary file
+ * renamed into place, every write and the close checked); raises "<fn>: cannot write ...". */
+static int l_write_file(lua_State *L) {
+  size_t len;
+  const char *path = luaL_checkstring(L, 1);
+  const char *text = luaL_checklstring(L, 2, &len);
+  const char *fn = luaL_optstring(L, 3, "wagner.write_file");
+  wg_err err;
+  if (wg_file_write(path, text, len, &err) != WG_OK) return wg_raise(L, fn, &err);
   return 0;
 }
 
@@ -69,6 +83,8 @@ int luaopen_wagner_core(lua_State *L) {
   wg_open_rbf(L, core);
   wg_open_rom(L, core);
 
+  lua_pushcfunction(L, l_write_file);
+  lua_setfield(L, core, "write_file");
   lua_pushcfunction(L, l_deprecated);
   lua_setfield(L, core, "deprecated");
   lua_pushstring(L, WG_VERSION);

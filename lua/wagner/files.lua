@@ -2,6 +2,7 @@
 -- calling function and the file. Used by the library's save / load / csv functions and by
 -- wagner.cli; not part of the wagner table.
 local json = require "wagner.json"
+local core = require "wagner.core"
 
 local M = {}
 
@@ -24,15 +25,15 @@ function M.read(path, fn, lvl)
   return text
 end
 
---- files.write(path, text, fn) -> true, or raises naming fn, the file and the reason.
+--- files.write(path, text, fn) -> true, or raises naming fn, the file and the reason. The text
+-- goes to a temporary file in the same folder that is renamed into place once every write, the
+-- flush and the close have succeeded (core.write_file, engine/core/fileio.c): a failed or
+-- interrupted write leaves the old file whole.
 function M.write(path, text, fn, lvl)
   lvl = lvl or 3
   check_path(path, fn, lvl)
-  local f, err = io.open(path, "wb")
-  if not f then error(string.format("%s: cannot open '%s' for writing: %s", fn, path, err), lvl) end
-  local ok, werr = f:write(text)
-  f:close()
-  if not ok then error(string.format("%s: cannot write '%s': %s", fn, path, werr), lvl) end
+  local ok, err = pcall(core.write_file, path, text, fn)
+  if not ok then error(err, lvl) end
   return true
 end
 

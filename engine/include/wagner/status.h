@@ -29,7 +29,8 @@ extern "C" {
   X(WG_ENOCONV, "iteration did not converge")                                  \
   X(WG_ECALLBACK, "a callback failed")                                         \
   X(WG_EINTR, "interrupted")                                                   \
-  X(WG_EUNSUPPORTED, "operation not supported")
+  X(WG_EUNSUPPORTED, "operation not supported")                                \
+  X(WG_EIO, "input/output error")
 
 typedef enum wg_status {
 #define WG_X_ENUM(code, msg) code,
