@@ -21,6 +21,10 @@
 -- delta1 = Im lambda' / omega_f, c = c1 / s^2 with s = |q_i| (s = 1: u is 2 Re w, the normal
 -- form's own amplitude a = 2r).
 local core = require "wagner.core"
+local check = require "wagner.check"
+
+-- the most branches of tau that wagner.nform.delay_rom lists (tau_max / period)
+local MAX_BRANCHES = 100000
 
 local M = {}
 
@@ -91,15 +95,8 @@ end
 --- Identify the ROM parameters of one form by matching normal forms.
 function M.delay_rom(nf, opts)
   local fn = "wagner.nform.delay_rom"
-  if type(nf) ~= "table" then error(fn .. ": bad argument #1: a normal form (wagner.nform.hopf) expected", 2) end
-  if type(opts) ~= "table" then error(fn .. ": bad argument #2: options table expected", 2) end
-  local allowed = { form = true, tau_max = true, tau = true, state = true, scale = true,
-                    allow_negative = true, tol = true }
-  for k in pairs(opts) do
-    if not allowed[k] then
-      error(string.format("%s: unknown option '%s' (allowed: allow_negative, form, scale, state, tau, tau_max, tol)", fn, tostring(k)), 2)
-    end
-  end
+  check.argtype(fn, nf, 1, "table", "a normal form (wagner.nform.hopf)")
+  check.options(fn, opts, 2, { "form", "tau_max", "tau", "state", "scale", "allow_negative", "tol" })
   local form = opts.form
   if not forms[form] then error(fn .. ": option 'form' must be 'duffing', 'vdp' or 'vdp_duffing'", 2) end
   local w = nf.omega
@@ -169,8 +166,12 @@ function M.delay_rom(nf, opts)
     return out
   end
 
-  local tau_max = opts.tau_max or period
-  if type(tau_max) ~= "number" or tau_max <= 0 then error(fn .. ": option 'tau_max' must be a positive number", 2) end
+  local tau_max = check.number(fn, opts.tau_max or period, "tau_max", { positive = true })
+  -- every branch theta_b + 2 pi m up to tau_max is listed: bound their number
+  if tau_max / period > MAX_BRANCHES then
+    error(string.format("%s: option 'tau_max' = %.6g asks for about %.3g branches of tau (one per period %.6g), more than the limit %d",
+      fn, tau_max, tau_max / period, period, MAX_BRANCHES), 2)
+  end
 
   -- base solutions theta_b in (0, 2 pi]; every theta_b + 2 pi m is one too (c is 2 pi periodic)
   local bases, fail = {}, nil
@@ -273,7 +274,7 @@ end
 function M.delay_rom_dde(rom, U, opts)
   local fn = "wagner.nform.delay_rom_dde"
   opts = opts or {}
-  if type(opts) ~= "table" then error(fn .. ": bad argument #3: options table expected", 2) end
+  check.options(fn, opts, 3)
   local dU, mu, Om, G, R = rom_coefs(rom, U, fn)
   local Om2 = Om * Om
   local form = rom.form
@@ -324,13 +325,7 @@ end
 function M.delay_rom_simulate(rom, U, opts)
   local fn = "wagner.nform.delay_rom_simulate"
   opts = opts or {}
-  if type(opts) ~= "table" then error(fn .. ": bad argument #3: options table expected", 2) end
-  for k in pairs(opts) do
-    if not ({ t = true, a0 = true, rtol = true, atol = true, dt = true, ntc = true, window = true,
-              tol = true, history = true, hmax = true })[k] then
-      error(string.format("%s: unknown option '%s' (allowed: a0, atol, dt, history, hmax, ntc, rtol, t, tol, window)", fn, tostring(k)), 2)
-    end
-  end
+  check.options(fn, opts, 3, { "t", "a0", "rtol", "atol", "dt", "ntc", "window", "tol", "history", "hmax" })
   local dU, mu = rom_coefs(rom, U, fn)
   local a_nf, w_nf = nf_cycle(rom, dU)
   local T = 2 * pi / rom.omega

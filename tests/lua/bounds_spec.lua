@@ -1,0 +1,37 @@
+-- Bounded work (docs/names.md): requests whose cost the arguments make unbounded are refused
+-- with the function, the option, the number and the limit in the message.
+local wg = require "wagner"
+
+describe("bounded work", function()
+  -- a normal form given by hand: omega = 2, so a period of pi (the delay branches are listed
+  -- one per period up to tau_max)
+  local nf = { omega = 2, dlambda = wg.complex(0.1, 0.05), c1 = wg.complex(-1, 0.3) }
+
+  it("wagner.nform.delay_rom refuses an infinite or huge tau_max", function()
+    local ok, msg = pcall(wg.nform.delay_rom, nf, { form = "vdp", tau_max = math.huge })
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.nform.delay_rom: 'tau_max' must be finite, got inf", 1, true), msg)
+    ok, msg = pcall(wg.nform.delay_rom, nf, { form = "vdp", tau_max = 1e9 })
+    assert.is_false(ok)
+    assert.truthy(msg:find("option 'tau_max' = 1e+09 asks for about 3.18e+08 branches", 1, true), msg)
+    assert.truthy(msg:find("more than the limit 100000", 1, true), msg)
+    -- within the limit it works: tau_max = 10 periods
+    local r = wg.nform.delay_rom(nf, { form = "vdp", tau_max = 10 * math.pi })
+    -- the delayed vdp match has two solution families, each repeating with the period pi
+    assert.equal(20, #r)
+    for i = 3, #r do assert.is_true(math.abs(r[i].tau - r[i - 2].tau - math.pi) < 1e-12) end
+    for _, e in ipairs(r) do
+      assert.is_true(e.feasible, e.reason)
+      assert.is_true(e.tau <= 10 * math.pi * (1 + 1e-14))
+    end
+  end)
+
+  it("names the argument of a wrong options table", function()
+    local ok, msg = pcall(wg.nform.delay_rom, nf, 3)
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.nform.delay_rom: bad argument #2 (options table expected, got 3)", 1, true), msg)
+    ok, msg = pcall(wg.nform.delay_rom, nf, { form = "vdp", bogus = 1 })
+    assert.is_false(ok)
+    assert.truthy(msg:find("unknown option 'bogus' (allowed: allow_negative, form, scale, state, tau, tau_max, tol)", 1, true), msg)
+  end)
+end)
