@@ -26,6 +26,8 @@
 
 #include "wagner/fileio.h"
 
+void wg_open_data(lua_State *L, int core); /* l_data.c: core.load_data */
+
 static int core_blas_default_done = 0;
 
 /* core.deprecated(fn, old, new): the one deprecation warning (once per process, function and
@@ -83,6 +85,7 @@ int luaopen_wagner_core(lua_State *L) {
   wg_open_rbf(L, core);
   wg_open_rom(L, core);
 
+  wg_open_data(L, core);
   lua_pushcfunction(L, l_write_file);
   lua_setfield(L, core, "write_file");
   lua_pushcfunction(L, l_deprecated);

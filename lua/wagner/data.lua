@@ -3,10 +3,14 @@
 -- table. They are loaded as text only (no bytecode), with an empty environment (no io, os,
 -- require, load, print, ...), a size limit and an instruction budget, so a model file from a
 -- colleague cannot run code on your machine.
+local core = require "wagner.core"
+
 local data = {}
 
 data.max_bytes = 16 * 1024 * 1024   -- largest data file accepted
 data.max_instructions = 50 * 1000 * 1000
+data.max_memory = 64 * 1024 * 1024  -- the most memory a data file's code may allocate (bytes)
+data.max_seconds = 10               -- wall-clock limit of a data file's code
 
 local function fail(fn, fmt, ...)
   error(fn .. ": " .. string.format(fmt, ...), 3)
@@ -37,23 +41,8 @@ function data.load(path)
   if #text > data.max_bytes then
     fail(fn, "'%s' is larger than the %d-byte limit for data files", file, data.max_bytes)
   end
-  local chunk, perr = load(text, "@" .. file, "t", {})
-  if not chunk then fail(fn, "'%s' is not a valid data file: %s", file, perr) end
-  local budget_hit = false
-  local co = coroutine.create(chunk)
-  debug.sethook(co, function() budget_hit = true; error("instruction budget exceeded", 0) end,
-                "", data.max_instructions)
-  local ok, value = coroutine.resume(co)
-  if not ok then
-    if budget_hit then
-      fail(fn, "'%s' ran past the budget of %d instructions (a data file must be a plain table)",
-           file, data.max_instructions)
-    end
-    fail(fn, "'%s' failed: %s", file, tostring(value))
-  end
-  if type(value) ~= "table" then
-    fail(fn, "'%s' must return a table, got %s", file, type(value))
-  end
+  local value = core.load_data(text, file, { max_memory = data.max_memory,
+    max_instructions = data.max_instructions, max_seconds = data.max_seconds })
   return value
 end
 
