@@ -37,10 +37,14 @@ The time-domain form needs no lag states: with s = ik V/bref,
 (M - q (bref/V)^2 Q2) eta'' + (B - q (bref/V) Q1) eta' + (K - q Q0) eta = 0, x = (eta, eta').
 rho is the density the solvers use when none is given.]] },
   { name = "wagner.data.load", sig = "t = wagner.data.load(path_or_name)",
-    summary = "Loads a model data file safely (empty environment, size and instruction budget).",
-    text = [[A name without ".lua" ("lee_airfoil", "goland/goland") loads models/<name>.lua. The file must return a table;
-it cannot reach io, os, require or load, and a file that loops is stopped after
-wagner.data.max_instructions instructions.]] },
+    summary = "Loads a model data file safely (a sandbox with no libraries, and limits on size, memory, instructions and time).",
+    text = [[A name without ".lua" ("lee_airfoil", "goland/goland") loads models/<name>.lua. The file must return a table
+of numbers, strings, booleans and tables (shared subtables stay shared). It runs in a Lua state
+of its own with no libraries at all: no io, os, require, load, print, math, and no string methods.
+Bytecode is refused. Limits (fields of wagner.data, changeable): max_bytes (16 MiB of text),
+max_memory (64 MiB allocated by the file's code), max_instructions (50 million), max_seconds
+(10 s of wall-clock time, checked every 10000 instructions). Each refusal names the file and
+the limit.]] },
   { name = "wagner.data.models_dir", sig = "dir = wagner.data.models_dir()",
     summary = "The folder of the bundled model files.", text = "" },
 }
