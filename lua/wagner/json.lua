@@ -5,7 +5,10 @@ local dkjson = require "dkjson"
 
 local json = {}
 
-local function check_finite(v, path, seen)
+-- the deepest nesting encode accepts (a deeper table is refused rather than recursed into)
+json.max_depth = 1000
+
+local function check_finite(v, path, seen, depth)
   local t = type(v)
   if t == "number" then
     if v ~= v or v == math.huge or v == -math.huge then
@@ -14,9 +17,21 @@ local function check_finite(v, path, seen)
     end
   elseif t == "table" then
     if seen[v] then error("wagner.json.encode: table at " .. path .. " contains itself", 0) end
+    if depth >= json.max_depth then
+      error(string.format("wagner.json.encode: tables nested deeper than %d levels (at %s)",
+                          json.max_depth, #path > 80 and (path:sub(1, 80) .. "...") or path), 0)
+    end
     seen[v] = true
-    for k, x in pairs(v) do check_finite(x, path .. "." .. tostring(k), seen) end
+    for k, x in pairs(v) do
+      local kt = type(k)
+      if kt ~= "string" and kt ~= "number" then
+        error(string.format("wagner.json.encode: key of type %s at %s, which JSON cannot represent", kt, path), 0)
+      end
+      check_finite(x, path .. "." .. tostring(k), seen, depth + 1)
+    end
     seen[v] = nil
+  elseif t ~= "string" and t ~= "boolean" and t ~= "nil" then
+    error(string.format("wagner.json.encode: value at %s is a %s, which JSON cannot represent", path, t), 0)
   end
 end
 
@@ -49,7 +64,7 @@ end
 --- json.encode(value [, opts]) -> string. opts.indent = true pretty-prints; keys are sorted
 -- so the output is stable; numbers are written with the digits that read back exactly.
 function json.encode(value, opts)
-  check_finite(value, "$", {})
+  check_finite(value, "$", {}, 0)
   value = exact_copy(value, {})
   local keys = nil
   if type(value) == "table" then

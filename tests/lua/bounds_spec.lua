@@ -34,4 +34,24 @@ describe("bounded work", function()
     assert.is_false(ok)
     assert.truthy(msg:find("unknown option 'bogus' (allowed: allow_negative, form, scale, state, tau, tau_max, tol)", 1, true), msg)
   end)
+
+  it("wagner.json.encode refuses deep nesting and values JSON cannot hold, naming where", function()
+    local t, c = {}, nil
+    c = t
+    for _ = 1, 100000 do c.a = {}; c = c.a end
+    local ok, msg = pcall(wg.json.encode, t)
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.json.encode: tables nested deeper than 1000 levels (at $.a.a.a", 1, true), msg)
+    ok, msg = pcall(wg.json.encode, { a = { b = print } })
+    assert.is_false(ok)
+    assert.equal("wagner.json.encode: value at $.a.b is a function, which JSON cannot represent", msg)
+    ok, msg = pcall(wg.json.encode, { [true] = 1 })
+    assert.is_false(ok)
+    assert.truthy(msg:find("key of type boolean at $", 1, true), msg)
+    -- 999 levels are fine
+    t = {}
+    c = t
+    for _ = 1, 998 do c.a = {}; c = c.a end
+    assert.equal(999 * 2 + 998 * 4, #wg.json.encode(t))
+  end)
 end)
