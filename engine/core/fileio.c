@@ -30,7 +30,7 @@ static wg_status fail(wg_err *err, const char *path, const char *what, int e) {
 /* in place, for targets that are not regular files */
 static wg_status write_in_place(const char *path, const char *data, size_t len, wg_err *err) {
   int fd = open(path, O_WRONLY | O_TRUNC);
-  if (fd < 0) return fail(err, path, "open", errno);
+  if (fd < 0) return wg_err_set(err, WG_EIO, "cannot open '%.200s' for writing: %s", path, strerror(errno));
   if (write_all(fd, data, len) != 0) {
     int e = errno;
     close(fd);
@@ -55,7 +55,8 @@ wg_status wg_file_write(const char *path, const void *data, size_t len, wg_err *
   if (fd < 0) {
     int e = errno;
     free(tmp);
-    return fail(err, path, "creating a temporary file", e);
+    return wg_err_set(err, WG_EIO, "cannot open '%.200s' for writing: %s (a temporary file beside it "
+                      "could not be made)", path, strerror(e));
   }
   const char *what = NULL;
   int e = 0;
