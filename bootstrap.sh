@@ -22,6 +22,7 @@ packages=(
   libfftw3-dev                           # FFTW3 (amplitude spectra of trajectories)
   libedit-dev                            # line editing for the REPL
   lua-busted lua-dkjson                  # Lua test runner; JSON output
+  gnuplot-nox                            # figures (wagner.plot): PNG, SVG, PDF without a display
   python3-scipy                          # only for the benchmarks' SciPy baselines (scripts/bench)
 )
 missing=()

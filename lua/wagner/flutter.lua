@@ -186,6 +186,23 @@ function Result:csv(path)
   return path
 end
 
+--- r:plot{kind = "vg"|"root_locus", file =, ...} -> Figure: the V-g / V-f diagrams (or the
+-- root locus) through wagner.plot, saved to file when one is given (the other options go to
+-- wagner.plot.vg / root_locus).
+function Result:plot(opts)
+  local fn = "FlutterResult:plot"
+  opts = check.options(fn, opts, 1, nil, 3, true)
+  local kind, file, rest = opts.kind or "vg", opts.file, {}
+  for k, v in pairs(opts) do if k ~= "kind" and k ~= "file" then rest[k] = v end end
+  local plot = require "wagner.plot"
+  if kind ~= "vg" and kind ~= "root_locus" then
+    error(string.format("%s: option 'kind' must be \"vg\" or \"root_locus\", got %s", fn, check.show(kind)), 2)
+  end
+  local fig = plot[kind](self, rest)
+  if file ~= nil then fig:save(file) end
+  return fig
+end
+
 -- {=== to_table / from_table / save / load
 
 local FORMAT, VERSION = "wagner-flutter", 1

@@ -109,5 +109,6 @@ end
 
 --- JSON encoding and decoding (dkjson), for --json output of scripts.
 wagner.json = require "wagner.json"
+wagner.plot = require "wagner.plot" -- figures through gnuplot
 
 return wagner

@@ -22,6 +22,7 @@ docs.areas = {
   { module = "nform", title = "Hopf normal forms" },
   { module = "rom", title = "Reduced-order models: RBF networks and NARX ROMs" },
   { module = "aero", title = "Dynamic stall (Leishman-Beddoes)" },
+  { module = "plot", title = "Plots (gnuplot)" },
   { module = "repl", title = "The REPL helpers" },
 }
 
