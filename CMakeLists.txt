@@ -45,19 +45,29 @@ file(GLOB WG_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_SOURCE_DIR}/engine/nform/*.c"
      "${CMAKE_SOURCE_DIR}/engine/rom/*.c"
      "${CMAKE_SOURCE_DIR}/engine/io/*.c")
-add_library(wagner_core STATIC ${WG_CORE_SOURCES})
-set_target_properties(wagner_core PROPERTIES OUTPUT_NAME wagner)
-target_include_directories(wagner_core PUBLIC
+# Compiled once (position-independent), archived as libwagner.a and linked as libwagner.so;
+# wagner_usage carries the include folders, definitions and libraries both need.
+add_library(wagner_usage INTERFACE)
+target_include_directories(wagner_usage INTERFACE
   "${CMAKE_SOURCE_DIR}/engine/include"
   ${WG_CBLAS_INCLUDE_DIR} ${WG_LAPACKE_INCLUDE_DIR} ${WG_NLOPT_INCLUDE_DIR} ${WG_FFTW_INCLUDE_DIR})
-target_link_libraries(wagner_core PUBLIC ${WG_LAPACKE_LIBRARY} ${WG_OPENBLAS_LIBRARY}
+target_link_libraries(wagner_usage INTERFACE ${WG_LAPACKE_LIBRARY} ${WG_OPENBLAS_LIBRARY}
   ${WG_NLOPT_LIBRARY} ${WG_FFTW_LIBRARY} m)
 if(WG_WITH_SUNDIALS)
-  target_include_directories(wagner_core PUBLIC ${WG_SUNDIALS_INCLUDE_DIR})
-  target_link_libraries(wagner_core PUBLIC ${WG_SUNDIALS_LIBRARIES})
-  target_compile_definitions(wagner_core PUBLIC WG_HAVE_SUNDIALS=1)
+  target_include_directories(wagner_usage INTERFACE ${WG_SUNDIALS_INCLUDE_DIR})
+  target_link_libraries(wagner_usage INTERFACE ${WG_SUNDIALS_LIBRARIES})
+  target_compile_definitions(wagner_usage INTERFACE WG_HAVE_SUNDIALS=1)
 endif()
-target_compile_definitions(wagner_core PUBLIC WG_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(wagner_usage INTERFACE WG_VERSION="${PROJECT_VERSION}")
+add_library(wagner_objects OBJECT ${WG_CORE_SOURCES})
+target_link_libraries(wagner_objects PUBLIC wagner_usage)
+add_library(wagner_core STATIC $<TARGET_OBJECTS:wagner_objects>)
+set_target_properties(wagner_core PROPERTIES OUTPUT_NAME wagner)
+target_link_libraries(wagner_core PUBLIC wagner_usage)
+add_library(wagner_shared SHARED $<TARGET_OBJECTS:wagner_objects>)
+set_target_properties(wagner_shared PROPERTIES OUTPUT_NAME wagner VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(wagner_shared PUBLIC wagner_usage)
 
 # ---- the Lua binding (objects shared by the module and the executable) ---------------------
 file(GLOB WG_BIND_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/engine/bind/*.c")
@@ -79,16 +89,35 @@ add_executable(wagner ${WG_APP_SOURCES} $<TARGET_OBJECTS:wagner_bind>)
 target_include_directories(wagner PRIVATE "${CMAKE_SOURCE_DIR}/engine/bind"
   ${WG_LUA_INCLUDE_DIR} ${WG_LINEEDIT_INCLUDE_DIR})
 target_link_libraries(wagner PRIVATE wagner_core ${WG_LUA_LIBRARY} ${WG_LINEEDIT_LIBRARY} dl)
+# Install layout (cmake --install build [--prefix P]; docs/install.md): the Lua files and the C
+# module in Lua 5.4's standard folders under the prefix (for /usr/local, the stock lua5.4 finds
+# them with no LUA_PATH), models and docs under share/.
+include(GNUInstallDirs)
+set(WG_INSTALL_LUADIR "share/lua/5.4" CACHE STRING "Lua files, relative to the prefix (or absolute)")
+set(WG_INSTALL_LUACDIR "lib/lua/5.4" CACHE STRING "the Lua C module, relative to the prefix (or absolute)")
 target_compile_definitions(wagner PRIVATE ${WG_LINEEDIT_DEFINE}
   WG_LUA_SRC_DIR="${WG_LUA_SRC_DIR}"
-  WG_LUA_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/wagner/lua")
+  WG_LUA_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${WG_INSTALL_LUADIR}"
+  WG_LUA_INSTALL_REL="${WG_INSTALL_LUADIR}")
 set_target_properties(wagner PROPERTIES ENABLE_EXPORTS ON)
 
-install(TARGETS wagner_core ARCHIVE DESTINATION lib)
-install(DIRECTORY engine/include/wagner DESTINATION include)
-install(TARGETS wagner RUNTIME DESTINATION bin)
-install(TARGETS wagner_lua LIBRARY DESTINATION lib/lua/5.4/wagner)
-install(DIRECTORY lua/wagner DESTINATION share/wagner/lua)
+install(TARGETS wagner_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS wagner_shared LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY engine/include/wagner DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS wagner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS wagner_lua LIBRARY DESTINATION ${WG_INSTALL_LUACDIR}/wagner)
+install(DIRECTORY lua/wagner DESTINATION ${WG_INSTALL_LUADIR})
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wagner/models)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES docs/wagner.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+if(WG_WITH_SUNDIALS)
+  set(WG_PC_SUNDIALS "-lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense")
+endif()
+# the prefix relative to the .pc file, so that the file stays right under cmake --install --prefix
+file(RELATIVE_PATH WG_PC_UP "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/$" "" WG_PC_UP "${WG_PC_UP}")
+configure_file(engine/cmake/wagner.pc.in wagner.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/wagner.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # Benchmarks' C baselines (scripts/bench/*.c), built beside the engine.
 add_subdirectory(scripts/bench)

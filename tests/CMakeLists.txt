@@ -35,6 +35,15 @@ set_tests_properties(build.missing_library PROPERTIES
   PASS_REGULAR_EXPRESSION "library liblua5\\.4 not found\\.[ \n]+On Debian 12 install it with:[ \n]+apt-get[ \n]+install[ \n]+liblua5\\.4-dev")
 file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/empty-root")
 
+# ---- the installed copy: cmake --install into a temporary prefix, then a C program built with
+# pkg-config, the stock lua5.4 and the installed wagner use it (not under the sanitizers: a
+# program built against an instrumented libwagner needs the sanitizer runtime) ----
+if(NOT WG_SANITIZE)
+  add_test(NAME build.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh
+           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(build.install PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "install: 1 passed, 0 failed")
+endif()
+
 # ---- C unit tests: tests/c/test_<name>.c, each its own executable ----
 file(GLOB WG_C_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/c/test_*.c")
 foreach(src ${WG_C_TESTS})

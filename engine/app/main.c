@@ -342,10 +342,39 @@ static int isdir(const char *path) {
   return path != NULL && path[0] != '\0' && stat(path, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-/* The Lua library directory: $WAGNER_LUA_DIR, else the source tree, else the install. */
+#ifndef WG_LUA_INSTALL_REL
+#define WG_LUA_INSTALL_REL "share/lua/5.4"
+#endif
+
+/* An installed executable's own Lua folder: <prefix>/<WG_LUA_INSTALL_REL> when the program is
+ * <prefix>/bin/wagner and that folder holds wagner/init.lua (so an installed copy never reads
+ * the source tree it was built from, and a moved prefix still works). NULL otherwise. */
+static const char *installed_lua_dir(void) {
+  static char buf[4096];
+  char exe[3000];
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return NULL;
+  exe[n] = '\0';
+  char *slash = strrchr(exe, '/');
+  if (slash == NULL) return NULL;
+  *slash = '\0'; /* <prefix>/bin */
+  slash = strrchr(exe, '/');
+  if (slash == NULL || strcmp(slash, "/bin") != 0) return NULL;
+  *slash = '\0'; /* <prefix> */
+  if (WG_LUA_INSTALL_REL[0] == '/') snprintf(buf, sizeof buf, "%s", WG_LUA_INSTALL_REL);
+  else snprintf(buf, sizeof buf, "%s/%s", exe, WG_LUA_INSTALL_REL);
+  char probe[4200];
+  snprintf(probe, sizeof probe, "%s/wagner/init.lua", buf);
+  return access(probe, R_OK) == 0 ? buf : NULL;
+}
+
+/* The Lua library directory: $WAGNER_LUA_DIR, else an installed copy's own, else the source
+ * tree (a build-tree executable), else the configured install folder. */
 static const char *lua_dir(int noenv) {
   const char *d = noenv ? NULL : getenv("WAGNER_LUA_DIR");
   if (d != NULL && d[0] != '\0') return d;
+  d = installed_lua_dir();
+  if (d != NULL) return d;
   if (isdir(WG_LUA_SRC_DIR)) return WG_LUA_SRC_DIR;
   return WG_LUA_INSTALL_DIR;
 }

@@ -20,7 +20,10 @@ end
 function data.models_dir()
   local src = debug.getinfo(1, "S").source
   local here = src:match("^@(.*)/[^/]*$") or "."
-  -- <root>/lua/wagner/data.lua -> <root>/models; installed: <share>/wagner/lua/wagner -> <share>/wagner/models
+  -- installed: <prefix>/share/lua/5.4/wagner/data.lua -> <prefix>/share/wagner/models
+  local prefix = here:match("^(.*)/share/lua/5%.4/wagner$")
+  if prefix then return prefix .. "/share/wagner/models" end
+  -- the source tree: <root>/lua/wagner/data.lua -> <root>/models
   return (here:gsub("/lua/wagner$", "") .. "/models")
 end
 
