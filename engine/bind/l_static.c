@@ -147,7 +147,7 @@ static const wg_control *check_control(lua_State *L, const wg_model *m, const ch
   if (c == NULL)
     wg_argerr(L, fn, 1,
               "the %s model has no control inputs (a model supplies them as a wg_control, "
-              "wagner/static.h)",
+              "wagner/control.h)",
               m->name);
   return c;
 }

@@ -8,78 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* {====================================================================== control descriptions */
-
-wg_control_impl *wg_control_impl_new(int n, int ninput, int noutput, wg_err *err) {
-  if (n < 1) {
-    wg_err_set(err, WG_EARG, "a control description needs n >= 1 coordinates, got %d", n);
-    return NULL;
-  }
-  if (ninput < 1 || ninput > WG_CONTROL_MAX || noutput < 1 || noutput > WG_CONTROL_MAX) {
-    wg_err_set(err, WG_EARG, "a control description needs 1 to %d inputs and outputs, got %d and %d",
-               WG_CONTROL_MAX, ninput, noutput);
-    return NULL;
-  }
-  wg_control_impl *ci = calloc(1, sizeof *ci);
-  if (ci == NULL) {
-    wg_err_set(err, WG_ENOMEM, "out of memory creating a control description");
-    return NULL;
-  }
-  ci->ctl.n = n;
-  ci->ctl.ninput = ninput;
-  ci->ctl.noutput = noutput;
-  ci->ctl.Qc = wg_mat_new(n, ninput, WG_REAL, err);
-  ci->ctl.Ly = ci->ctl.Qc ? wg_mat_new(noutput, n, WG_REAL, err) : NULL;
-  ci->ctl.Lu = ci->ctl.Ly ? wg_mat_new(noutput, ninput, WG_REAL, err) : NULL;
-  if (ci->ctl.Lu == NULL) {
-    wg_control_impl_free(ci);
-    return NULL;
-  }
-  return ci;
-}
-
-void wg_control_impl_free(void *impl) {
-  wg_control_impl *ci = impl;
-  if (ci == NULL) return;
-  wg_mat_free(ci->ctl.Qc);
-  wg_mat_free(ci->ctl.Ly);
-  wg_mat_free(ci->ctl.Lu);
-  if (ci->free_data != NULL && ci->data != NULL) ci->free_data(ci->data);
-  free(ci);
-}
-
-void wg_model_attach_control(wg_model *m, wg_control_impl *ci) {
-  m->impl = ci;
-  m->free_impl = wg_control_impl_free;
-}
-
-const wg_control *wg_model_control(const wg_model *m) {
-  if (m == NULL || m->free_impl != wg_control_impl_free || m->impl == NULL) return NULL;
-  return &((const wg_control_impl *)m->impl)->ctl;
-}
-
-void *wg_model_control_data(const wg_model *m) {
-  if (m == NULL || m->free_impl != wg_control_impl_free || m->impl == NULL) return NULL;
-  return ((wg_control_impl *)m->impl)->data;
-}
-
-static int name_index(const char names[][WG_CONTROL_NAMELEN], int count, const char *name) {
-  if (name == NULL) return -1;
-  for (int i = 0; i < count; i++)
-    if (strcmp(names[i], name) == 0) return i;
-  return -1;
-}
-
-int wg_control_input_index(const wg_control *c, const char *name) {
-  return c != NULL ? name_index(c->input_name, c->ninput, name) : -1;
-}
-
-int wg_control_output_index(const wg_control *c, const char *name) {
-  return c != NULL ? name_index(c->output_name, c->noutput, name) : -1;
-}
-
-/* }====================================================================== */
-
 /* {====================================================================== helpers */
 
 static wg_status check_result(const wg_static_result *res, int n, wg_err *err) {
@@ -206,7 +134,7 @@ static wg_status check_control(const wg_model *m, const wg_control *c, int input
   if (c == NULL)
     return wg_err_set(err, WG_EUNSUPPORTED,
                       "the %s model has no control inputs (a model supplies them as a wg_control, "
-                      "wagner/static.h)",
+                      "wagner/control.h)",
                       m->name);
   int n = m->n;
   if (c->n != n || c->Qc == NULL || c->Ly == NULL || c->Lu == NULL || c->Qc->m != n ||

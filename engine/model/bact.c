@@ -7,8 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "wagner/static.h"
-
 void wg_bact_defaults(wg_bact_params *p) {
   /* Seed 004 (Looye 1998): K_theta = 3000 ft lbf/rad, S = 3.556 ft^2, c = 1.333 ft,
    * CM_alpha = 1.490. The rest: models/bact.lua, which records where each value comes from. */
@@ -65,7 +63,7 @@ static void bact_coefficients(const wg_bact_params *p, bact_aero *a) {
 }
 
 static const bact_data *bact_of(const wg_model *m) {
-  return (const bact_data *)wg_model_control_data(m);
+  return (const bact_data *)m->impl;
 }
 
 const wg_bact_params *wg_bact_params_of(const wg_model *m) {
@@ -183,19 +181,21 @@ wg_model *wg_bact_new(const wg_bact_params *p, wg_err *err) {
 
   wg_model *m = wg_model_new(2, "bact", err);
   if (m == NULL) return NULL;
-  wg_control_impl *ci = wg_control_impl_new(2, 1, 2, err);
-  bact_data *d = ci != NULL ? malloc(sizeof *d) : NULL;
+  bact_data *d = malloc(sizeof *d);
   if (d == NULL) {
-    if (ci != NULL) wg_err_set(err, WG_ENOMEM, "out of memory creating the bact model");
-    wg_control_impl_free(ci);
+    wg_err_set(err, WG_ENOMEM, "out of memory creating the bact model");
     wg_model_free(m);
     return NULL;
   }
   d->p = *p;
   bact_coefficients(p, &d->a);
-  ci->data = d;
-  ci->free_data = bact_free_data;
-  wg_model_attach_control(m, ci);
+  m->impl = d;
+  m->free_impl = bact_free_data;
+  wg_control *c = wg_control_new(2, 1, 2, err);
+  if (c == NULL || wg_model_set_control(m, c, err) != WG_OK) {
+    wg_model_free(m);
+    return NULL;
+  }
 
   /* structure */
   double wh = sqrt(p->K_h / p->m), wt = sqrt(p->K_theta / p->I_theta);
@@ -223,7 +223,6 @@ wg_model *wg_bact_new(const wg_bact_params *p, wg_err *err) {
   m->with_field = bact_with_field;
 
   /* control: input delta; outputs lift (N, up) and pitching moment (N m, about the pitch axis) */
-  wg_control *c = &ci->ctl;
   strcpy(c->input_name[0], "delta");
   strcpy(c->output_name[0], "lift");
   strcpy(c->output_name[1], "moment");

@@ -34,9 +34,25 @@ void wg_model_free(wg_model *m) {
   wg_mat_free(m->M);
   wg_mat_free(m->B);
   wg_mat_free(m->K);
+  wg_control_free(m->ctl);
   if (m->free_impl != NULL && m->impl != NULL) m->free_impl(m->impl);
   free(m);
 }
+
+wg_status wg_model_set_control(wg_model *m, wg_control *c, wg_err *err) {
+  if (c != NULL && c->n != m->n) {
+    int cn = c->n;
+    wg_control_free(c);
+    return wg_err_set(err, WG_EDIM,
+                      "the control description has %d coordinates, the %s model %d", cn,
+                      m->name, m->n);
+  }
+  wg_control_free(m->ctl);
+  m->ctl = c;
+  return WG_OK;
+}
+
+const wg_control *wg_model_control(const wg_model *m) { return m != NULL ? m->ctl : NULL; }
 
 wg_status wg_model_q(const wg_model *m, double k, double mach, wg_mat *Q, wg_err *err) {
   if (m->Q == NULL)

@@ -34,7 +34,7 @@ typedef struct const_aero {
 
 static wg_status const_q(const wg_model *m, double k, double mach, wg_mat *Q, wg_err *err) {
   (void)k, (void)mach, (void)err;
-  const const_aero *a = wg_model_control(m) ? wg_model_control_data(m) : m->impl;
+  const const_aero *a = m->impl;
   for (int i = 0; i < m->n; i++)
     for (int j = 0; j < m->n; j++) WG_CAT(Q, i, j) = a->Q0[m->n * i + j];
   if (a->nan) WG_CAT(Q, 0, 0) = NAN;
@@ -122,31 +122,35 @@ static int quad_roots(double a, double b, double c, double r[2]) {
 
 static wg_model *coupled_model(wg_err *err) {
   wg_model *m = wg_model_new(2, "coupled", err);
-  wg_control_impl *ci = wg_control_impl_new(2, 1, 1, err);
+  wg_control *c = wg_control_new(2, 1, 1, err);
   const_aero *a = calloc(1, sizeof *a);
-  if (m == NULL || ci == NULL || a == NULL) {
+  if (m == NULL || c == NULL || a == NULL) {
     free(a);
-    wg_control_impl_free(ci);
+    wg_control_free(c);
     wg_model_free(m);
     return NULL;
   }
   memcpy(a->Q0, Q2, sizeof Q2);
-  ci->data = a;
-  ci->free_data = free;
-  wg_model_attach_control(m, ci);
+  m->impl = a;
+  m->free_impl = free;
   for (int i = 0; i < 2; i++)
     for (int j = 0; j < 2; j++) {
       WG_AT(m->K, i, j) = K2[2 * i + j];
       WG_AT(m->M, i, j) = i == j;
     }
   m->Q = const_q;
-  strcpy(ci->ctl.input_name[0], "flap");
-  strcpy(ci->ctl.output_name[0], "lift");
+  strcpy(c->input_name[0], "flap");
+  strcpy(c->output_name[0], "lift");
   for (int i = 0; i < 2; i++) {
-    WG_AT(ci->ctl.Qc, i, 0) = Qc2[i];
-    WG_AT(ci->ctl.Ly, 0, i) = Ly2[i];
+    WG_AT(c->Qc, i, 0) = Qc2[i];
+    WG_AT(c->Ly, 0, i) = Ly2[i];
   }
-  WG_AT(ci->ctl.Lu, 0, 0) = Lu2;
+  WG_AT(c->Lu, 0, 0) = Lu2;
+  /* the model owns c from here on */
+  if (wg_model_set_control(m, c, err) != WG_OK) {
+    wg_model_free(m);
+    return NULL;
+  }
   return m;
 }
 
@@ -272,17 +276,22 @@ static void test_bad_models(void) {
   wg_model_free(m);
 
   /* control descriptions */
-  WG_CHECK(wg_control_impl_new(2, 0, 1, &err) == NULL);
+  WG_CHECK(wg_control_new(2, 0, 1, &err) == NULL);
   WG_CHECK_MSG(&err, "a control description needs 1 to 8 inputs and outputs, got 0 and 1");
-  WG_CHECK(wg_control_impl_new(0, 1, 1, &err) == NULL);
+  WG_CHECK(wg_control_new(0, 1, 1, &err) == NULL);
   WG_CHECK_MSG(&err, "a control description needs n >= 1 coordinates, got 0");
-  wg_control_impl *ci = wg_control_impl_new(3, 1, 1, &err);
+  wg_control *ci = wg_control_new(3, 1, 1, &err);
   m = coupled_model(&err);
-  WG_CHECK_STATUS(wg_static_reversal(m, &ci->ctl, 0, 0, 0.0, &s.r, &err), WG_EDIM);
+  WG_CHECK_STATUS(wg_static_reversal(m, ci, 0, 0, 0.0, &s.r, &err), WG_EDIM);
   WG_CHECK_MSG(&err, "the control description does not fit the 2-coordinate coupled model");
   WG_CHECK_INT(wg_control_input_index(wg_model_control(m), "flap"), 0);
   WG_CHECK_INT(wg_control_output_index(wg_model_control(m), "drag"), -1);
-  wg_control_impl_free(ci);
+  /* a model refuses (and frees) a description of the wrong size; it owns the one it takes,
+   * freed with it (the ASan build checks for leaks) */
+  WG_CHECK_STATUS(wg_model_set_control(m, ci, &err), WG_EDIM);
+  WG_CHECK_MSG(&err, "the control description has 3 coordinates, the coupled model 2");
+  WG_CHECK(wg_model_control(m) != NULL);
+  WG_CHECK_INT(wg_model_control(m)->n, 2);
   wg_model_free(m);
   wg_mat_free(s.shapes);
 }

@@ -139,10 +139,10 @@ describe("wagner.static.reversal and response", function()
                  .. "positive real root in q (the bact model's eigenvalues: 0 real <= 0; 0 complex; "
                  .. "3 infinite)", errmsg(wg.static.reversal, b, { output = "moment" }))
     assert.equal("wagner.static.reversal: bad argument #1: the nata model has no control inputs (a "
-                 .. "model supplies them as a wg_control, wagner/static.h)",
+                 .. "model supplies them as a wg_control, wagner/control.h)",
                  errmsg(wg.static.reversal, wg.model.nata()))
     assert.equal("wagner.static.response: bad argument #1: the nata model has no control inputs (a "
-                 .. "model supplies them as a wg_control, wagner/static.h)",
+                 .. "model supplies them as a wg_control, wagner/control.h)",
                  errmsg(wg.static.response, wg.model.nata(), 1))
   end)
 

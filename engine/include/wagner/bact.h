@@ -21,7 +21,7 @@
  *   x' = A(V, rho) x,  x = (eta, eta'):
  *     (Ms - rho/2 A2) eta'' + (Ds - rho V/2 A1) eta' + (Ks - rho V^2/2 A0) eta = 0
  *
- * The model carries a wg_control (wagner/static.h): input "delta" (rad), outputs "lift" (N)
+ * The model carries a wg_control (wagner/control.h, m->ctl): input "delta" (rad), outputs "lift" (N)
  * and "moment" (N m about the pitch axis). The derivatives are those of one Mach number; the
  * Mach argument of Q and A is ignored.
  */

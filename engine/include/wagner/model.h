@@ -25,6 +25,7 @@
 #ifndef WAGNER_MODEL_H
 #define WAGNER_MODEL_H
 
+#include "wagner/control.h"
 #include "wagner/mat.h"
 
 #ifdef __cplusplus
@@ -65,6 +66,8 @@ struct wg_model {
   const char *const *field_names;
   double (*field_get)(const wg_model *m, int i);
   wg_model *(*with_field)(const wg_model *m, int i, double v, wg_err *err);
+  wg_control *ctl;    /* control inputs and outputs (wagner/control.h), owned by the model and
+                         freed with it; NULL: none. Set with wg_model_set_control */
   void *impl;         /* type-specific data, freed by free_impl */
   void (*free_impl)(void *impl);
 };
@@ -74,6 +77,13 @@ struct wg_model {
 wg_model *wg_model_new(int n, const char *name, wg_err *err);
 /* Frees the model, its matrices and its impl (NULL is fine; safe on a half-built model). */
 void wg_model_free(wg_model *m);
+
+/* Gives the model the control description c (c->n must be the model's n): the model owns c
+ * from then on (also on failure, when c is freed) and frees any description it had. NULL
+ * removes the model's control description. */
+wg_status wg_model_set_control(wg_model *m, wg_control *c, wg_err *err);
+/* The model's control description, or NULL when it carries none. */
+const wg_control *wg_model_control(const wg_model *m);
 
 /* Evaluates Q, checking the output's shape and that the model has aerodynamics. */
 wg_status wg_model_q(const wg_model *m, double k, double mach, wg_mat *Q, wg_err *err);

@@ -25,13 +25,11 @@
  * eigenvalues are the roots of y(q)/q (at most n; the zero last row of the right-hand matrix
  * gives at least one infinite eigenvalue, which is discarded, as are eigenvectors with u = 0).
  *
- * Control inputs. A model supplies them through a wg_control: the control force columns Qc
- * (generalized force per unit dynamic pressure per unit deflection, at k = 0), and output rows
- * Ly, Lu (output per unit dynamic pressure per unit eta / per unit deflection), each input and
- * output named. A model carries its wg_control by making its impl a wg_control_impl (below):
- * the model's own data goes in ci->data, and m->free_impl is wg_control_impl_free, by which
- * wg_model_control() recognises it. A control description can also be passed to the solvers
- * directly, for a model that does not carry one.
+ * Control inputs. A model carries them as a wg_control (wagner/control.h), owned by the
+ * model (m->ctl): the control force columns Qc (generalized force per unit dynamic pressure
+ * per unit deflection, at k = 0), and output rows Ly, Lu (output per unit dynamic pressure per
+ * unit eta / per unit deflection), each input and output named. A control description can
+ * also be passed to the solvers directly, for a model that does not carry one.
  */
 #ifndef WAGNER_STATIC_H
 #define WAGNER_STATIC_H
@@ -41,46 +39,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* ---- control inputs and outputs ---------------------------------------------------------- */
-
-#define WG_CONTROL_MAX 8      /* inputs, and outputs, a wg_control may have */
-#define WG_CONTROL_NAMELEN 32 /* bytes of a name, with its terminating NUL */
-
-typedef struct wg_control {
-  int n;        /* generalized coordinates (the model's n) */
-  int ninput;   /* control inputs, 1 .. WG_CONTROL_MAX */
-  int noutput;  /* output functionals, 1 .. WG_CONTROL_MAX */
-  wg_mat *Qc;   /* n x ninput real: generalized force per unit q per unit input (k = 0) */
-  wg_mat *Ly;   /* noutput x n real: output per unit q per unit eta (static: eta' = 0) */
-  wg_mat *Lu;   /* noutput x ninput real: output per unit q per unit input */
-  char input_name[WG_CONTROL_MAX][WG_CONTROL_NAMELEN];
-  char output_name[WG_CONTROL_MAX][WG_CONTROL_NAMELEN];
-} wg_control;
-
-/* A model impl that carries a wg_control ahead of the model's own data. */
-typedef struct wg_control_impl {
-  wg_control ctl;
-  void *data;                   /* the model's own data (its Q and A functions read it) */
-  void (*free_data)(void *data); /* frees data (NULL: nothing to free) */
-} wg_control_impl;
-
-/* A zeroed wg_control_impl with Qc, Ly, Lu allocated (zero) and empty names; NULL on failure
- * (err says why: n < 1, ninput or noutput outside 1 .. WG_CONTROL_MAX, out of memory). */
-wg_control_impl *wg_control_impl_new(int n, int ninput, int noutput, wg_err *err);
-/* Frees a wg_control_impl, its matrices and (through free_data) its data. NULL is fine. This
- * is the m->free_impl of every model that carries a wg_control. */
-void wg_control_impl_free(void *impl);
-/* Makes ci the model's impl: m->impl = ci, m->free_impl = wg_control_impl_free. The model
- * then owns ci. */
-void wg_model_attach_control(wg_model *m, wg_control_impl *ci);
-/* The model's control description, or NULL when it carries none. */
-const wg_control *wg_model_control(const wg_model *m);
-/* The model's own data behind a wg_control_impl (ci->data), or NULL when it carries none. */
-void *wg_model_control_data(const wg_model *m);
-/* Index (0-based) of the input / output named `name`, or -1. */
-int wg_control_input_index(const wg_control *c, const char *name);
-int wg_control_output_index(const wg_control *c, const char *name);
 
 /* ---- results ----------------------------------------------------------------------------- */
 

@@ -76,7 +76,7 @@ xGGEV). control and output select the model's input and output by name or 1-base
 deflection at q (n x 1 Matrix), and all positive real roots ascending as { q = ..., shape =
 Matrix }. Raises "no reversal: ..." with the eigenvalue counts when there is no positive root,
 and "the <kind> model has no control inputs" for a model without a control description
-(wagner/static.h's wg_control). A control can also be given directly: Qc (n x 1, force per
+(wagner/control.h's wg_control, owned by the model). A control can also be given directly: Qc (n x 1, force per
 unit q per unit deflection), Ly (1 x n) and Lu (1 x 1 or a number), the output per unit q.
 See docs/methods/static.md.]] },
   { name = "wagner.static.flap_reversal",
