@@ -77,7 +77,7 @@
 
 #include "wagner/cont.h"
 #include "wagner/mat.h"
-#include "deriv.h"
+#include "wagner/deriv.h"
 
 #define COL LAPACK_COL_MAJOR
 

@@ -1,6 +1,8 @@
 /* The first-order system shell and its generic services. See wagner/system.h. */
 #include "wagner/system.h"
 
+#include "wagner/deriv.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,7 +14,7 @@ wg_system *wg_system_new(int nx, const char *name, wg_err *err) {
     return NULL;
   }
   wg_system *s = calloc(1, sizeof *s);
-  double *w = calloc((size_t)3 * (size_t)nx, sizeof *w);
+  double *w = calloc((size_t)8 * (size_t)nx, sizeof *w);
   if (s == NULL || w == NULL) {
     free(s);
     free(w);
@@ -29,6 +31,7 @@ void wg_system_free(wg_system *s) {
   if (s == NULL) return;
   if (s->free_impl != NULL && s->impl != NULL) s->free_impl(s->impl);
   free(s->work);
+  free(s->dwork);
   free(s);
 }
 
@@ -45,22 +48,7 @@ wg_status wg_system_f(wg_system *s, double t, const double *x, double *dx, wg_er
 }
 
 wg_status wg_system_jac_fd(wg_system *s, double t, const double *x, double *J, wg_err *err) {
-  int nx = s->nx;
-  double *f0 = s->work, *xp = s->work + nx, *f1 = s->work + 2 * nx;
-  wg_status st = wg_system_f(s, t, x, f0, err);
-  if (st != WG_OK) return st;
-  memcpy(xp, x, (size_t)nx * sizeof *xp);
-  const double sq = sqrt(2.220446049250313e-16);
-  for (int j = 0; j < nx; j++) {
-    double h = sq * fmax(fabs(x[j]), 1.0);
-    xp[j] = x[j] + h;
-    h = xp[j] - x[j]; /* the step actually taken */
-    st = wg_system_f(s, t, xp, f1, err);
-    xp[j] = x[j];
-    if (st != WG_OK) return st;
-    for (int i = 0; i < nx; i++) J[i + (size_t)nx * j] = (f1[i] - f0[i]) / h;
-  }
-  return WG_OK;
+  return wg_deriv_jac_fd(s, t, x, NULL, J, err);
 }
 
 wg_status wg_system_jac(wg_system *s, double t, const double *x, double *J, wg_err *err) {

@@ -3,7 +3,7 @@
  * wg_nform_hopf:
  *   1. p = h->p; x_E by Newton from h->x (wg_equilibrium, tol 1e-12);
  *   2. A = J(x_E), q, p, h11, h20, c1 and its error estimate by the kernel shared with
- *      equil.c's l1 (engine/cont/deriv.h: wg_deriv_hopf_coef; 2 x 17 Jacobians);
+ *      equil.c's l1 (wagner/deriv.h: wg_deriv_hopf_coef; 2 x 17 Jacobians);
  *   3. x_p = -A^-1 f_p (f_p from wg_system_dfdp), J_p by fourth-order differences in p
  *      (4 Jacobians), dlambda = <p, J_p q> + <p, B(q, x_p)> with B(q, y) = (D_a J + i D_b J) y
  *      (the D's of step 2: no further evaluation);
@@ -23,7 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../cont/deriv.h"
+#include "wagner/deriv.h"
 #include "nform5.h"
 
 #define COL LAPACK_COL_MAJOR

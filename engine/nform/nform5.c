@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../cont/deriv.h"
+#include "wagner/deriv.h"
 
 #define COL LAPACK_COL_MAJOR
 #define NF5_M 32 /* angles */

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "wagner/deriv.h"
 #include "wagner/lb.h"
 #include "wagner/nl.h"
 #include "wagner/ode.h"
@@ -64,6 +65,40 @@ int main(void) {
   counting = 0;
   WG_CHECK_INT(nalloc, 0);
   fprintf(stderr, "  f, switching functions, Jacobian: %ld allocations\n", nalloc);
+
+  /* the core's derivative family (wagner/deriv.h): after the first directional derivative
+   * has sized s->dwork, no call allocates */
+  {
+    double D[64], D2[64], Jfd[64], v[8] = {1.0, -0.5, 0.2, 0.1, 0.0, 0.0, 0.0, 0.0};
+    need(wg_deriv_dirjac(s, x, v, 1.0, D, &err), &err, "dirjac (sizing)");
+    need(wg_system_jac(s, 0.0, x, J, &err), &err, "jac");
+    nalloc = 0;
+    counting = 1;
+    for (int k = 0; k < 20; k++) {
+      need(wg_deriv_jac_fd(s, 0.0, x, NULL, Jfd, &err), &err, "jac_fd");
+      need(wg_deriv_jac_fd4(s, 0.0, x, Jfd, &err), &err, "jac_fd4");
+      need(wg_deriv_dirjac(s, x, v, 1.0, D, &err), &err, "dirjac");
+      need(wg_deriv_dir2jac(s, x, v, J, 1.0, D2, &err), &err, "dir2jac");
+      need(wg_system_jac_fd(s, 0.0, x, D, &err), &err, "wg_system_jac_fd");
+    }
+    /* dJ/dp in an element's parameter (a model field or U would rebuild the model's own
+     * matrices, which is the model's business, not the derivatives') */
+    int ik3 = wg_system_param_index(s, "poly.k3");
+    WG_CHECK(ik3 >= 0);
+    for (int k = 0; k < 20 && ik3 >= 0; k++) need(wg_deriv_jac_p(s, ik3, x, D, &err), &err, "jac_p");
+    counting = 0;
+    fprintf(stderr, "  derivative family (fd, fd4, D_v J, D_v^2 J, dJ/dp): %ld allocations\n",
+            nalloc);
+    WG_CHECK_INT(nalloc, 0);
+    /* and the fourth-order differences agree with the analytic Jacobian */
+    need(wg_deriv_jac_fd4(s, 0.0, x, Jfd, &err), &err, "jac_fd4");
+    double worst = 0.0, scale = 0.0;
+    for (int q = 0; q < 64; q++) {
+      worst = fmax(worst, fabs(Jfd[q] - J[q]));
+      scale = fmax(scale, fabs(J[q]));
+    }
+    WG_CHECK(worst <= 1e-8 * scale);
+  }
 
   /* every method, with the freeplay's events on (DOPRI5, DOP853 and RK4 stop on them) */
   for (int meth = 0; meth < WG_ODE_METHOD_COUNT; meth++) {

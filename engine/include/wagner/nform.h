@@ -43,7 +43,7 @@
  *
  * Derivatives: B and C by fourth-order central differences of the Jacobian (analytic when the
  * system has one, else fourth-order central differences of f), J_p by fourth-order central
- * differences in p, df/dp from wg_system_dfdp (engine/cont/deriv.h has the stencils and steps).
+ * differences in p, df/dp from wg_system_dfdp (wagner/deriv.h has the stencils and steps).
  * For a polynomial f (cubic springs, NATA's stall term) the stencils are exact up to rounding.
  * c1_err estimates the difference error of c1 (c1 recomputed with doubled steps). f must be
  * smooth (C^3) around x_E: a switching function that changes sign within the stencils is

@@ -70,7 +70,11 @@ struct wg_system {
   wg_sys_sw_fn sw;                      /* NULL when nsw = 0 */
   wg_sys_param_fn param_changed;
   long nfev, njev;                      /* calls through wg_system_f / wg_system_jac */
-  double *work;                         /* 3 nx doubles of scratch for the FD fallbacks */
+  double *work;                         /* 8 nx doubles of scratch for the FD Jacobians and
+                                           df/dp (wagner/deriv.h) */
+  double *dwork;                        /* nx^2 + nx doubles for the directional and parameter
+                                           derivatives (wagner/deriv.h), allocated on first
+                                           use; NULL until then */
   char name[64];
   void *impl;
   void (*free_impl)(void *impl);
@@ -87,7 +91,8 @@ wg_status wg_system_f(wg_system *s, double t, const double *x, double *dx, wg_er
 /* The Jacobian: analytic when s->jac is set, else forward differences (wg_system_jac_fd). */
 wg_status wg_system_jac(wg_system *s, double t, const double *x, double *J, wg_err *err);
 /* Forward-difference Jacobian with steps sqrt(eps) max(|x_j|, 1); the fallback, and the check
- * the analytic Jacobians are tested against. */
+ * the analytic Jacobians are tested against. The core's derivative family (wagner/deriv.h:
+ * wg_deriv_jac_fd); allocates nothing. */
 wg_status wg_system_jac_fd(wg_system *s, double t, const double *x, double *J, wg_err *err);
 /* df/dp_ip: analytic when s->dfdp is set, else central differences in p[ip] (which calls
  * param_changed and restores the value). */

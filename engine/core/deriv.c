@@ -1,6 +1,6 @@
-/* Derivatives and eigenvectors shared by equil.c and nform.c (see deriv.h for the formulas and
- * the step choices). */
-#include "deriv.h"
+/* The core's derivative family and the eigenvectors its users share (see wagner/deriv.h for
+ * the formulas and the step choices). */
+#include "wagner/deriv.h"
 
 #include <float.h>
 #include <lapacke.h>
@@ -16,12 +16,42 @@ static double ninf(int n, const double *v) {
   return m;
 }
 
-wg_status wg_deriv_jac(wg_system *s, const double *x, double *J, wg_err *err) {
-  if (s->jac) return wg_system_jac(s, 0.0, x, J, err);
+wg_status wg_deriv_reserve(wg_system *s, wg_err *err) {
+  if (s->dwork != NULL) return WG_OK;
+  size_t n = (size_t)s->nx;
+  s->dwork = malloc((n * n + n) * sizeof *s->dwork);
+  if (s->dwork == NULL)
+    return wg_err_set(err, WG_ENOMEM, "jacobian: out of memory (%d states)", s->nx);
+  return WG_OK;
+}
+
+wg_status wg_deriv_jac_fd(wg_system *s, double t, const double *x, const double *f0, double *J,
+                          wg_err *err) {
+  int nx = s->nx;
+  double *fx = s->work, *xp = s->work + nx, *f1 = s->work + 2 * nx;
+  wg_status st = WG_OK;
+  if (f0 == NULL) {
+    if ((st = wg_system_f(s, t, x, fx, err)) != WG_OK) return st;
+    f0 = fx;
+  }
+  memcpy(xp, x, (size_t)nx * sizeof *xp);
+  const double sq = sqrt(DBL_EPSILON);
+  for (int j = 0; j < nx; j++) {
+    double h = sq * fmax(fabs(x[j]), 1.0);
+    xp[j] = x[j] + h;
+    h = xp[j] - x[j]; /* the step actually taken */
+    st = wg_system_f(s, t, xp, f1, err);
+    xp[j] = x[j];
+    if (st != WG_OK) return st;
+    for (int i = 0; i < nx; i++) J[i + (size_t)nx * j] = (f1[i] - f0[i]) / h;
+  }
+  return WG_OK;
+}
+
+wg_status wg_deriv_jac_fd4(wg_system *s, double t, const double *x, double *J, wg_err *err) {
   int n = s->nx;
-  double *buf = malloc((size_t)5 * (size_t)n * sizeof *buf);
-  if (!buf) return wg_err_set(err, WG_ENOMEM, "jacobian: out of memory (%d states)", n);
-  double *xt = buf, *f1 = buf + n, *f2 = f1 + n, *f3 = f2 + n, *f4 = f3 + n;
+  /* s->work holds 8 nx doubles: the forward differences use the first three, this the rest */
+  double *xt = s->work + 3 * n, *f1 = xt + n, *f2 = f1 + n, *f3 = f2 + n, *f4 = f3 + n;
   wg_status st = WG_OK;
   memcpy(xt, x, (size_t)n * sizeof *xt);
   double h0 = pow(DBL_EPSILON, 0.2);
@@ -31,15 +61,19 @@ wg_status wg_deriv_jac(wg_system *s, const double *x, double *J, wg_err *err) {
     double *fo[4] = {f1, f2, f3, f4};
     for (int k = 0; k < 4 && st == WG_OK; k++) {
       xt[j] = x[j] + d[k];
-      st = wg_system_f(s, 0.0, xt, fo[k], err);
+      st = wg_system_f(s, t, xt, fo[k], err);
     }
     xt[j] = x[j];
     for (int i = 0; i < n; i++)
       J[i + (size_t)n * j] = (8.0 * (f1[i] - f2[i]) - (f3[i] - f4[i])) / (12.0 * h);
   }
   s->njev++;
-  free(buf);
   return st;
+}
+
+wg_status wg_deriv_jac(wg_system *s, const double *x, double *J, wg_err *err) {
+  if (s->jac) return wg_system_jac(s, 0.0, x, J, err);
+  return wg_deriv_jac_fd4(s, 0.0, x, J, err);
 }
 
 wg_status wg_deriv_dirjac(wg_system *s, const double *x, const double *v, double sc, double *D,
@@ -52,11 +86,10 @@ wg_status wg_deriv_dirjac(wg_system *s, const double *x, const double *v, double
     return WG_OK;
   }
   double h = sc * pow(DBL_EPSILON, 0.2) * (1.0 + ninf(n, x)) / vn;
-  double *buf = malloc((nn + (size_t)n) * sizeof *buf);
-  if (!buf) return wg_err_set(err, WG_ENOMEM, "jacobian: out of memory (%d states)", n);
-  double *Jt = buf, *xt = buf + nn;
+  wg_status st = wg_deriv_reserve(s, err);
+  if (st != WG_OK) return st;
+  double *Jt = s->dwork, *xt = s->dwork + nn;
   const double d[4] = {1, -1, 2, -2}, w[4] = {8, -8, -1, 1};
-  wg_status st = WG_OK;
   memset(D, 0, nn * sizeof *D);
   for (int k = 0; k < 4 && st == WG_OK; k++) {
     for (int i = 0; i < n; i++) xt[i] = x[i] + d[k] * h * v[i];
@@ -64,7 +97,6 @@ wg_status wg_deriv_dirjac(wg_system *s, const double *x, const double *v, double
     for (size_t q = 0; q < nn; q++) D[q] += w[k] * Jt[q];
   }
   for (size_t q = 0; q < nn; q++) D[q] /= 12.0 * h;
-  free(buf);
   return st;
 }
 
@@ -78,11 +110,10 @@ wg_status wg_deriv_dir2jac(wg_system *s, const double *x, const double *v, const
     return WG_OK;
   }
   double k = sc * pow(DBL_EPSILON, 1.0 / 6.0) * (1.0 + ninf(n, x)) / vn;
-  double *buf = malloc((nn + (size_t)n) * sizeof *buf);
-  if (!buf) return wg_err_set(err, WG_ENOMEM, "jacobian: out of memory (%d states)", n);
-  double *Jt = buf, *xt = buf + nn;
+  wg_status st = wg_deriv_reserve(s, err);
+  if (st != WG_OK) return st;
+  double *Jt = s->dwork, *xt = s->dwork + nn;
   const double d[4] = {1, -1, 2, -2}, w[4] = {16, 16, -1, -1};
-  wg_status st = WG_OK;
   for (size_t q = 0; q < nn; q++) D[q] = -30.0 * J0[q];
   for (int c = 0; c < 4 && st == WG_OK; c++) {
     for (int i = 0; i < n; i++) xt[i] = x[i] + d[c] * k * v[i];
@@ -90,7 +121,6 @@ wg_status wg_deriv_dir2jac(wg_system *s, const double *x, const double *v, const
     for (size_t q = 0; q < nn; q++) D[q] += w[c] * Jt[q];
   }
   for (size_t q = 0; q < nn; q++) D[q] /= 12.0 * k * k;
-  free(buf);
   return st;
 }
 
@@ -98,10 +128,10 @@ wg_status wg_deriv_jac_p(wg_system *s, int ip, const double *x, double *Jp, wg_e
   int n = s->nx;
   size_t nn = (size_t)n * (size_t)n;
   double p0 = s->p[ip], h = pow(DBL_EPSILON, 0.2) * fmax(1.0, fabs(p0));
-  double *Jt = malloc(nn * sizeof *Jt);
-  if (!Jt) return wg_err_set(err, WG_ENOMEM, "jacobian: out of memory (%d states)", n);
+  wg_status st = wg_deriv_reserve(s, err);
+  if (st != WG_OK) return st;
+  double *Jt = s->dwork;
   const double d[4] = {1, -1, 2, -2}, w[4] = {8, -8, -1, 1};
-  wg_status st = WG_OK;
   memset(Jp, 0, nn * sizeof *Jp);
   for (int k = 0; k < 4 && st == WG_OK; k++) {
     if ((st = wg_system_set_param(s, ip, p0 + d[k] * h, err)) != WG_OK) break;
@@ -109,9 +139,7 @@ wg_status wg_deriv_jac_p(wg_system *s, int ip, const double *x, double *Jp, wg_e
     for (size_t q = 0; q < nn; q++) Jp[q] += w[k] * Jt[q];
   }
   for (size_t q = 0; q < nn; q++) Jp[q] /= 12.0 * h;
-  st = wg_system_restore_param(s, ip, p0, st, err);
-  free(Jt);
-  return st;
+  return wg_system_restore_param(s, ip, p0, st, err);
 }
 
 wg_status wg_deriv_eig(int n, const double *J, double *wr, double *wi, double *VR, double *VL,

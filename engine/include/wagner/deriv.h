@@ -1,10 +1,18 @@
-/* Internal (not installed): the derivatives and eigenvectors shared by the Hopf location and
- * first Lyapunov coefficient of engine/cont/equil.c and the Hopf normal form of
- * engine/nform/nform.c. Not part of the public API: the names carry the wg_deriv_ prefix so
- * they do not clash, and may change with their two users.
+/* The derivative family of the core: every finite-difference Jacobian in Wagner's core is one
+ * of these (the system's own fallback wg_system_jac_fd, the Hopf location and first Lyapunov
+ * coefficient of engine/cont/equil.c, the normal forms of engine/nform), and the eigenvectors
+ * those share. None of the derivatives allocates: wg_deriv_jac_fd and wg_deriv_jac_fd4 use
+ * the system's scratch (s->work, sized at creation); the directional and parameter
+ * derivatives use s->dwork (nx^2 + nx doubles), which wg_deriv_reserve allocates once, on
+ * their first call, and wg_system_free frees (a system that is never differentiated twice
+ * never pays for it).
+ *
+ * Forward differences (wg_deriv_jac_fd, the Newton fallback): J e_j = (f(x + h e_j) - f(x)) / h
+ * with h = sqrt(eps) max(|x_j|, 1) (the step actually taken: (x_j + h) - x_j), good to
+ * sqrt(eps) relative, one f per column.
  *
  * Jacobians. wg_deriv_jac is the analytic Jacobian when the system has one, else fourth-order
- * central differences of f,
+ * central differences of f (wg_deriv_jac_fd4),
  *     J e_j = [8 (f(x + h e_j) - f(x - h e_j)) - (f(x + 2h e_j) - f(x - 2h e_j))] / 12h,
  *     h = eps^(1/5) max(1, |x_j|)
  * (truncation h^4 f^(5) / 30, rounding ~ eps |f| / h: both ~ eps^(4/5) ~ 3e-13 relative), so
@@ -28,13 +36,27 @@
  *     C(q, q, conj q) = C(a,a,a) + C(a,b,b) + i (C(a,a,b) + C(b,b,b)) = (D_a^2 J + D_b^2 J) q:
  * two second directional derivatives, no mixed one.
  */
-#ifndef WAGNER_CONT_DERIV_H
-#define WAGNER_CONT_DERIV_H
+#ifndef WAGNER_DERIV_H
+#define WAGNER_DERIV_H
 
 #include <complex.h>
 
 #include "wagner/system.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Allocates s->dwork (nx^2 + nx doubles) unless it exists; the directional and parameter
+ * derivatives call it, so after their first call nothing is allocated. */
+wg_status wg_deriv_reserve(wg_system *s, wg_err *err);
+/* J = df/dx at (t, x) by forward differences (see above); f0 = f(t, x) when the caller has it
+ * (NULL: evaluated). Uses s->work; allocates nothing. */
+wg_status wg_deriv_jac_fd(wg_system *s, double t, const double *x, const double *f0, double *J,
+                          wg_err *err);
+/* J = df/dx at (t, x) by fourth-order central differences (see above). Uses s->work;
+ * allocates nothing. Counts one Jacobian (s->njev). */
+wg_status wg_deriv_jac_fd4(wg_system *s, double t, const double *x, double *J, wg_err *err);
 /* J = df/dx at (t = 0, x): analytic or fourth-order central differences (see above). */
 wg_status wg_deriv_jac(wg_system *s, const double *x, double *J, wg_err *err);
 /* D = D_v J (n x n), fourth order, step scale sc. */
@@ -100,4 +122,7 @@ void wg_deriv_hopf_free(wg_deriv_hopf *c);
 wg_status wg_deriv_hopf_coef(wg_system *s, const double *x, double omega, wg_deriv_hopf *c,
                              wg_err *err);
 
+#ifdef __cplusplus
+}
+#endif
 #endif
