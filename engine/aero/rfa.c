@@ -718,7 +718,10 @@ wg_model *wg_rfa_model(const wg_model *base, const wg_rfa *r, wg_err *err) {
   m->Q = rfa_q;
   m->A = rfa_a;
   m->G = rfa_g;
-  m->nx = 2 * n + ns;
+  if (wg_model_copy_coord_names(m, base, err) != WG_OK || wg_model_set_nx(m, 2 * n + ns, err) != WG_OK) {
+    wg_model_free(m);
+    return NULL;
+  }
   snprintf(m->name, sizeof m->name, "rfa-%s",
            r->kind == WG_RFA_ROGER ? "roger" : r->kind == WG_RFA_PADE ? "pade" : "minstate");
   return m;

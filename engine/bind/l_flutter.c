@@ -141,7 +141,7 @@ static int fl_solve(lua_State *L) {
   o.corr_min = wg_optnumber(L, 4, "corr_min", o.corr_min, fn);
   o.max_refine = (int)wg_optinteger(L, 4, "max_refine", o.max_refine, fn);
   o.cross_tol = wg_optnumber(L, 4, "cross_tol", o.cross_tol, fn);
-  o.rho = wg_optnumber(L, 4, "rho", m->rho > 0.0 ? m->rho : 1.225, fn);
+  o.rho = wg_optnumber(L, 4, "rho", wg_model_rho(m), fn);
   o.mach = wg_optnumber(L, 4, "mach", 0.0, fn);
   int partial = wg_optbool(L, 4, "partial", 0, fn);
   o.drop_lost = !wg_optbool(L, 4, "strict", 0, fn);

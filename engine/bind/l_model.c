@@ -46,7 +46,7 @@ static int model_info(lua_State *L) {
   lua_setfield(L, -2, "bref");
   lua_pushnumber(L, m->g);
   lua_setfield(L, -2, "g");
-  lua_pushnumber(L, m->rho > 0.0 ? m->rho : 1.225);
+  lua_pushnumber(L, wg_model_rho(m));
   lua_setfield(L, -2, "rho");
   lua_pushboolean(L, m->Q != NULL);
   lua_setfield(L, -2, "frequency_domain");
@@ -82,7 +82,7 @@ static int state_space_matrix(lua_State *L, int want_g) {
   const char *fn = want_g ? "Model:G" : "Model:A";
   wg_model *m = wg_checkmodel(L, 1, fn);
   double V = luaL_checknumber(L, 2);
-  double rho = luaL_optnumber(L, 3, m->rho > 0.0 ? m->rho : 1.225);
+  double rho = luaL_optnumber(L, 3, wg_model_rho(m));
   double mach = luaL_optnumber(L, 4, 0.0);
   if (!(V >= 0.0) || !isfinite(V)) return wg_argerr(L, fn, 2, "speed must be >= 0, got %g", V);
   if (!(rho > 0.0) || !isfinite(rho)) return wg_argerr(L, fn, 3, "density must be > 0, got %g", rho);
@@ -154,8 +154,12 @@ static int model_polynomial(lua_State *L) {
     if (Q[j] == NULL) return wg_error(L, fn, "Q[%d] must be a wagner.Matrix, got %s", j + 1, luaL_typename(L, -1));
   }
   double bref = wg_optnumber(L, 1, "bref", 1.0, fn);
-  double rho = wg_optnumber(L, 1, "rho", 1.225, fn);
-  if (!(rho > 0.0)) return wg_error(L, fn, "field 'rho' must be > 0, got %g", rho);
+  /* no rho: the model keeps none and solvers use the core's default (wg_model_rho) */
+  lua_getfield(L, 1, "rho");
+  int has_rho = !lua_isnil(L, -1);
+  lua_pop(L, 1);
+  double rho = has_rho ? wg_optnumber(L, 1, "rho", 0.0, fn) : 0.0;
+  if (has_rho && !(rho > 0.0)) return wg_error(L, fn, "field 'rho' must be > 0, got %g", rho);
   l_Model *p = wg_newmodel(L);
   wg_err err;
   p->core = wg_model_poly(S[0], S[1], S[2], nq, Q, bref, rho, &err);

@@ -2,6 +2,7 @@
  * and the wagner.System methods. See l_system.h. */
 #include "l_system.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -647,6 +648,15 @@ static void push_pvalues(lua_State *L, int sysidx) {
   lua_pop(L, 2);
 }
 
+typedef struct named_value {
+  const char *name;
+  double v;
+} named_value;
+
+static int cmp_named(const void *a, const void *b) {
+  return strcmp(((const named_value *)a)->name, ((const named_value *)b)->name);
+}
+
 /* wagner.system{nx = , f = function(t, x, p) return {...} end, jac = , params = {U = 1},
  *               names = {...}, n2 = } */
 static int system_lua(lua_State *L) {
@@ -697,8 +707,7 @@ static int system_lua(lua_State *L) {
   lua_setiuservalue(L, ud, UV_NAMES);
   /* parameters: checked before anything is allocated */
   int np = 0;
-  const char *pnames[WG_SYS_MAXP];
-  double pvals[WG_SYS_MAXP];
+  named_value pv[WG_SYS_MAXP];
   if (lua_getfield(L, 1, "params") != LUA_TNIL) {
     if (!lua_istable(L, -1)) return wg_error(L, fn, "field 'params' must be a table {name = value}");
     lua_pushnil(L);
@@ -706,19 +715,15 @@ static int system_lua(lua_State *L) {
       if (lua_type(L, -2) != LUA_TSTRING || lua_type(L, -1) != LUA_TNUMBER)
         return wg_error(L, fn, "field 'params' must map names to numbers");
       if (np >= WG_SYS_MAXP) return wg_error(L, fn, "at most %d parameters", WG_SYS_MAXP);
-      pnames[np] = lua_tostring(L, -2);
-      if (strlen(pnames[np]) >= WG_SYS_PNAME)
-        return wg_error(L, fn, "parameter name '%s' is too long", pnames[np]);
-      pvals[np++] = lua_tonumber(L, -1);
+      pv[np].name = lua_tostring(L, -2);
+      if (strlen(pv[np].name) >= WG_SYS_PNAME)
+        return wg_error(L, fn, "parameter name '%s' is too long", pv[np].name);
+      pv[np++].v = lua_tonumber(L, -1);
       lua_pop(L, 1);
     }
   }
-  /* sort names so the order is reproducible */
-  for (int i = 1; i < np; i++)
-    for (int j = i; j > 0 && strcmp(pnames[j - 1], pnames[j]) > 0; j--) {
-      const char *tn = pnames[j]; pnames[j] = pnames[j - 1]; pnames[j - 1] = tn;
-      double tv = pvals[j]; pvals[j] = pvals[j - 1]; pvals[j - 1] = tv;
-    }
+  /* sort names so the order is reproducible (the keys are distinct) */
+  qsort(pv, (size_t)np, sizeof pv[0], cmp_named);
   wg_err err;
   const char *name = "lua system";
   if (lua_getfield(L, 1, "name") == LUA_TSTRING) name = lua_tostring(L, -1);
@@ -736,21 +741,12 @@ static int system_lua(lua_State *L) {
   s->param_changed = lsys_param;
   s->n2 = n2;
   P->has_jac = tj == LUA_TFUNCTION;
-  for (int i = 0; i < np; i++) wg_system_add_param(s, pnames[i], pvals[i]);
+  for (int i = 0; i < np; i++) wg_system_add_param(s, pv[i].name, pv[i].v);
   u->core = s;
   u->lua = 1;
   push_pvalues(L, ud);
   lua_settop(L, ud);
   return 1;
-}
-
-/* coordinate names of the known model kinds */
-static const char *const *dof_names(const wg_model *m) {
-  static const char *const sec[] = {"h", "alpha", "beta", NULL};
-  static const char *const bact[] = {"h", "theta", NULL};
-  if (strncmp(m->name, "section", 7) == 0 || strcmp(m->name, "nata") == 0) return sec;
-  if (strcmp(m->name, "bact") == 0) return bact;
-  return NULL;
 }
 
 /* fills v (n) from the channel spec field key of the element's user value at the top; returns
@@ -790,7 +786,7 @@ static int system_model(lua_State *L) {
     return wg_error(L, fn, "the %s model has no time-domain form (a section with Theodorsen "
                            "aerodynamics: use aero = \"wagner\" or an RFA of it)", m->name);
   double U = wg_optnumber(L, 2, "U", 0.0, fn);
-  double rho = wg_optnumber(L, 2, "rho", m->rho > 0.0 ? m->rho : 1.225, fn);
+  double rho = wg_optnumber(L, 2, "rho", wg_model_rho(m), fn);
   double mach = wg_optnumber(L, 2, "mach", 0.0, fn);
   if (!(U >= 0.0)) return wg_error(L, fn, "field 'U' must be >= 0, got %g", U);
   if (!(rho > 0.0)) return wg_error(L, fn, "field 'rho' must be > 0, got %g", rho);
@@ -816,84 +812,47 @@ static int system_model(lua_State *L) {
     lua_pop(L, 1);
   }
   int n = m->n;
-  const char *const *dn = dof_names(m);
-  /* scratch for the C element copies: userdata so an error cannot leak them */
+  /* scratch for the C element copies and their channel vectors: userdata, so an error cannot
+   * leak them */
   wg_nl **els = lua_newuserdatauv(L, sizeof(wg_nl *) * (size_t)(ne > 0 ? ne : 1), 0);
-  double *vec = lua_newuserdatauv(L, sizeof(double) * (size_t)n * 3, 0);
-  /* check every channel before any C memory is held (the checks may raise) */
+  wg_nl_channel *ch = lua_newuserdatauv(L, sizeof(wg_nl_channel) * (size_t)(ne > 0 ? ne : 1), 0);
+  double *vec = lua_newuserdatauv(L, sizeof(double) * (size_t)n * 3 * (size_t)(ne > 0 ? ne : 1), 0);
+  /* convert every channel before any C memory is held (the conversions may raise); the dof
+   * strings stay alive in the elements' user values, anchored by `list` */
   for (int i = 1; i <= ne; i++) {
+    wg_nl_channel *c = &ch[i - 1];
+    double *v = vec + (size_t)3 * n * (i - 1);
+    memset(c, 0, sizeof *c);
     lua_geti(L, list, i);
     lua_getiuservalue(L, -1, 1);
-    if (lua_getfield(L, -1, "dof") != LUA_TNIL) {
-      int k = -1;
-      if (lua_type(L, -1) == LUA_TSTRING) {
-        const char *s = lua_tostring(L, -1);
-        for (int j = 0; dn != NULL && dn[j] != NULL && j < n; j++)
-          if (strcmp(dn[j], s) == 0) k = j;
-        if (k < 0)
-          return wg_error(L, fn, "element %d: the %s model has no coordinate named '%s'%s", i,
-                          m->name, s, dn ? "" : " (give a coordinate number)");
-      } else {
-        k = (int)lua_tointeger(L, -1) - 1;
-        if (k >= n) return wg_error(L, fn, "element %d: dof = %d, but the model has %d coordinates", i, k + 1, n);
-      }
+    int ty = lua_getfield(L, -1, "dof");
+    if (ty == LUA_TSTRING) c->dof_name = lua_tostring(L, -1);
+    else if (ty != LUA_TNIL) {
+      lua_Integer k = lua_tointeger(L, -1);
+      c->has_dof = 1;
+      c->dof = k < INT_MIN ? INT_MIN : k > INT_MAX ? INT_MAX : (int)k; /* the core checks 1..n */
     }
     lua_pop(L, 1);
-    if (!hasfield(L, -1, "dof") && !channel_vec(L, "a", n, vec, fn, i))
-      return wg_error(L, fn, "element %d has no channel", i);
-    channel_vec(L, "d", n, vec + n, fn, i);
-    channel_vec(L, "w", n, vec + 2 * n, fn, i);
+    if (channel_vec(L, "a", n, v, fn, i)) c->a = v;
+    if (channel_vec(L, "d", n, v + n, fn, i)) c->d = v + n;
+    if (channel_vec(L, "w", n, v + 2 * n, fn, i)) c->w = v + 2 * n;
     lua_pop(L, 2);
   }
   for (int i = 0; i < ne; i++) els[i] = NULL;
   wg_err err;
   wg_status st = WG_OK;
-  /* the channels were checked above, so nothing in this loop raises while elements are held */
+  int bad = 0;
+  /* the composition onto the model's coordinates is the core's (wg_nl_on_model) */
   for (int i = 1; i <= ne && st == WG_OK; i++) {
     lua_geti(L, list, i);
     l_Element *le = (l_Element *)lua_touserdata(L, -1);
-    lua_getiuservalue(L, -1, 1);
-    double *a = vec, *d = vec + n, *w = vec + 2 * n;
-    for (int j = 0; j < 3 * n; j++) vec[j] = 0.0;
-    int has_d, has_w;
-    if (lua_getfield(L, -1, "dof") != LUA_TNIL) {
-      int k = -1;
-      if (lua_type(L, -1) == LUA_TSTRING) {
-        for (int j = 0; dn[j] != NULL; j++)
-          if (strcmp(dn[j], lua_tostring(L, -1)) == 0) k = j;
-      } else {
-        k = (int)lua_tointeger(L, -1) - 1;
-      }
-      a[k] = 1.0;
-      lua_pop(L, 1);
-    } else {
-      lua_pop(L, 1);
-      channel_vec(L, "a", n, a, fn, i);
-    }
-    has_d = channel_vec(L, "d", n, d, fn, i);
-    has_w = channel_vec(L, "w", n, w, fn, i);
-    lua_pop(L, 2);
-    wg_nl *e = wg_nl_new(le->t.kind, n, &err);
-    if (e == NULL) {
-      st = err.status;
-      break;
-    }
-    els[i - 1] = e;
-    double *ea = e->a, *ed = e->d, *ew = e->w;
-    *e = le->t;
-    e->n = n;
-    e->a = ea, e->d = ed, e->w = ew;
-    memcpy(e->a, a, sizeof(double) * (size_t)n);
-    if (has_d) {
-      if (e->d == NULL) e->d = malloc(sizeof(double) * (size_t)n);
-      if (e->d == NULL) { st = wg_err_set(&err, WG_ENOMEM, "out of memory"); break; }
-      memcpy(e->d, d, sizeof(double) * (size_t)n);
-    }
-    if (has_w) {
-      if (e->w == NULL) e->w = malloc(sizeof(double) * (size_t)n);
-      if (e->w == NULL) { st = wg_err_set(&err, WG_ENOMEM, "out of memory"); break; }
-      memcpy(e->w, w, sizeof(double) * (size_t)n);
-    }
+    lua_pop(L, 1);
+    els[i - 1] = wg_nl_on_model(&le->t, m, &ch[i - 1], &err);
+    if (els[i - 1] == NULL) st = err.status != WG_OK ? err.status : WG_ENOMEM, bad = i;
+  }
+  if (bad > 0) {
+    for (int i = 0; i < ne; i++) wg_nl_free(els[i]);
+    return wg_error(L, fn, "element %d: %s", bad, err.msg);
   }
   wg_system *s = NULL;
   if (st == WG_OK) {
@@ -907,21 +866,11 @@ static int system_model(lua_State *L) {
   int ud = lua_gettop(L);
   lua_pushvalue(L, 1);
   lua_setiuservalue(L, ud, UV_MODEL); /* the system borrows the model: keep it alive */
-  /* state names: coordinates, rates, aerodynamic states, element states */
+  /* state names: the model's own (coordinates, rates, aerodynamic states), element states */
   lua_createtable(L, s->nx, 0);
   int k = 0;
-  for (int j = 0; j < n; j++) {
-    if (dn != NULL && j < 3 && dn[j] != NULL) lua_pushstring(L, dn[j]);
-    else lua_pushfstring(L, "q%d", j + 1);
-    lua_rawseti(L, -2, ++k);
-  }
-  for (int j = 0; j < n; j++) {
-    if (dn != NULL && j < 3 && dn[j] != NULL) lua_pushfstring(L, "%s_dot", dn[j]);
-    else lua_pushfstring(L, "q%d_dot", j + 1);
-    lua_rawseti(L, -2, ++k);
-  }
-  for (int j = 0; j < m->nx - 2 * n; j++) {
-    lua_pushfstring(L, "aero%d", j + 1);
+  for (int j = 0; j < m->nx && m->state != NULL && k < s->nx; j++) {
+    lua_pushstring(L, m->state[j]);
     lua_rawseti(L, -2, ++k);
   }
   for (int i = 0; i < ne && k < s->nx; i++) {

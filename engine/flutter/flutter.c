@@ -15,7 +15,7 @@ void wg_flutter_opts_default(wg_flutter_opts *o) {
   o->corr_min = 0.9;
   o->max_refine = 24;
   o->cross_tol = 1e-12;
-  o->rho = 1.225;
+  o->rho = WG_RHO_SEA_LEVEL;
   o->mach = 0.0;
   o->drop_lost = 0;
   o->progress = NULL;

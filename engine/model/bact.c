@@ -214,7 +214,12 @@ wg_model *wg_bact_new(const wg_bact_params *p, wg_err *err) {
   m->g = 0.0;
   m->bref = 0.5 * p->c;
   m->Q = bact_q;
-  m->nx = 4;
+  wg_model_set_coord_name(m, 0, "h", NULL);
+  wg_model_set_coord_name(m, 1, "theta", NULL);
+  if (wg_model_set_nx(m, 4, err) != WG_OK) {
+    wg_model_free(m);
+    return NULL;
+  }
   m->A = bact_a;
   m->G = bact_g;
   m->nfields = 18;

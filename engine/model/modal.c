@@ -502,7 +502,14 @@ wg_model *wg_modal_new(const wg_modal_spec *s, wg_err *err) {
             wg_mat_getz(b->A, (size_t)(b->j0 + j) * b->A->m + (b->i0 + i));
   }
   for (int i = 0; i < n; i++)
-    if (s->names != NULL) snprintf(p->names[i], WG_MODAL_NAMELEN, "%s", s->names[i]);
+    if (s->names != NULL) {
+      snprintf(p->names[i], WG_MODAL_NAMELEN, "%s", s->names[i]);
+      /* the model's coordinate names: the mode names given ("q1", ... for the unnamed) */
+      if (s->names[i][0] != '\0' && wg_model_set_coord_name(m, i, s->names[i], err) != WG_OK) {
+        wg_model_free(m);
+        return NULL;
+      }
+    }
   p->t.n = n;
   p->t.nk = s->nk;
   p->t.nmach = s->nmach;

@@ -168,7 +168,12 @@ wg_model *wg_nata_new(const wg_nata_params *p, wg_err *err) {
   m->g = 0.0;
   m->bref = b;
   m->Q = nata_q;
-  m->nx = 4;
+  wg_model_set_coord_name(m, 0, "h", NULL);
+  wg_model_set_coord_name(m, 1, "alpha", NULL);
+  if (wg_model_set_nx(m, 4, err) != WG_OK) {
+    wg_model_free(m);
+    return NULL;
+  }
   m->A = nata_a;
   m->G = nata_g;
   m->nfields = 13;

@@ -134,7 +134,7 @@ wg_model *wg_model_poly(const wg_mat *M, const wg_mat *B, const wg_mat *K, int n
   m->Q = poly_q;
   m->A = poly_a;
   m->G = poly_g;
-  m->nx = 2 * n;
+  if (wg_model_set_nx(m, 2 * n, err) != WG_OK) goto fail;
   return m;
 fail:
   wg_model_free(m);

@@ -423,6 +423,8 @@ wg_model *wg_section_new(const wg_section_params *p, wg_err *err) {
   m->bref = p->b;
   m->rho = p->rho;
   m->Q = section_q;
+  static const char *const coord[] = {"h", "alpha", "beta"};
+  for (int i = 0; i < n; i++) wg_model_set_coord_name(m, i, coord[i], NULL);
   if (p->aero != WG_SECTION_THEODORSEN) {
     int nx = 2 * n + P->nl;
     if ((P->Mt = wg_mat_new(n, n, WG_REAL, err)) == NULL ||
@@ -431,7 +433,10 @@ wg_model *wg_section_new(const wg_section_params *p, wg_err *err) {
       wg_model_free(m);
       return NULL;
     }
-    m->nx = nx;
+    if (wg_model_set_nx(m, nx, err) != WG_OK) {
+      wg_model_free(m);
+      return NULL;
+    }
     m->A = section_a;
     m->G = section_g;
   }

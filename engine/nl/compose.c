@@ -432,6 +432,60 @@ static const char *base_name(const wg_nl *e) {
   return e->name[0] != '\0' ? e->name : wg_nl_kind_name(e->kind);
 }
 
+/* {====================================================================== placing elements */
+
+wg_nl *wg_nl_on_model(const wg_nl *t, const wg_model *m, const wg_nl_channel *c, wg_err *err) {
+  int n = m->n, k = -1;
+  if (c->dof_name != NULL) {
+    k = wg_model_coord_index(m, c->dof_name);
+    if (k < 0) {
+      char list[256];
+      size_t used = 0;
+      list[0] = '\0';
+      for (int j = 0; j < n && used + 1 < sizeof list; j++) {
+        int w = snprintf(list + used, sizeof list - used, "%s%s", j > 0 ? ", " : "", m->coord[j]);
+        if (w < 0) break;
+        used += (size_t)w < sizeof list - used ? (size_t)w : sizeof list - used - 1;
+      }
+      wg_err_set(err, WG_EARG,
+                 "the %s model has no coordinate named '%s' (its coordinates: %s; or give a "
+                 "coordinate number)", m->name, c->dof_name, list);
+      return NULL;
+    }
+  } else if (c->has_dof) {
+    if (c->dof < 1 || c->dof > n) {
+      wg_err_set(err, WG_EARG, "dof = %d, but the model has %d coordinates", c->dof, n);
+      return NULL;
+    }
+    k = c->dof - 1;
+  } else if (c->a == NULL) {
+    wg_err_set(err, WG_EARG,
+               "no channel: give dof (a coordinate name of the %s model or a number 1..%d) or "
+               "a (one weight per coordinate)", m->name, n);
+    return NULL;
+  }
+  wg_nl *e = wg_nl_new(t->kind, n, err);
+  if (e == NULL) return NULL;
+  double *ea = e->a, *ed = e->d, *ew = e->w;
+  *e = *t;
+  e->n = n;
+  e->a = ea, e->d = ed, e->w = ew;
+  if (k >= 0) {
+    for (int j = 0; j < n; j++) e->a[j] = 0.0;
+    e->a[k] = 1.0;
+  } else {
+    memcpy(e->a, c->a, sizeof(double) * (size_t)n);
+  }
+  if ((c->d != NULL && wg_nl_set_d(e, c->d, err) != WG_OK) ||
+      (c->w != NULL && wg_nl_set_w(e, c->w, err) != WG_OK)) {
+    wg_nl_free(e);
+    return NULL;
+  }
+  return e;
+}
+
+/* }====================================================================== */
+
 wg_system *wg_system_model(const wg_model *m, int ne, const wg_nl *const *e, double U,
                            double rho, double mach, wg_err *err) {
   if (m->A == NULL || m->G == NULL || m->nx <= 0) {

@@ -75,6 +75,37 @@ describe("wagner.system on a model", function()
     assert.same({ "h", "alpha", "h_dot", "alpha_dot", "aero1", "aero2", "aero3", "aero4" }, sys:names())
   end)
 
+  it("names a modal model's own coordinates: dof = \"torsion\" is the combination vector {0, 1}", function()
+    -- a 2-mode modal model with mode names, given lag states by a Roger fit
+    local M, C = wg.mat, wg.complex
+    local ks = { 0, 0.1, 0.25, 0.5, 0.8, 1.2, 2.0 }
+    local Q = {}
+    for i, k in ipairs(ks) do
+      Q[i] = M.zeros(2, 2, "complex")
+      for r = 1, 2 do for c = 1, 2 do Q[i]:set(r, c, C(0.1 * (r - c) + 0.02 * k * k, 0.05 * k * (r + c))) end end
+    end
+    local modal = wg.model.modal { M = M.diag { 2, 1 }, K = M.diag { 50, 200 }, k = ks, Q = Q,
+                                   zeta = { 0.01, 0.02 }, names = { "bending", "torsion" } }
+    local rm = wg.rfa.fit(modal, { k = ks, method = "roger", nlags = 2 }):model(modal)
+    local U, k3 = 3, 40
+    local named = wg.system(rm, { U = U, elements = { wg.nl.cubic { dof = "torsion", k3 = k3 } } })
+    local combo = wg.system(rm, { U = U, elements = { wg.nl.cubic { a = { 0, 1 }, k3 = k3 } } })
+    local names = named:names()
+    assert.same({ "bending", "torsion", "bending_dot", "torsion_dot" },
+                { names[1], names[2], names[3], names[4] })
+    assert.equal(rm:info().nx, #names)
+    local x = named:state { bending = 0.03, torsion = 0.2, torsion_dot = -0.1 }
+    -- independently: the linear part from the model's own A and G, the cubic force on torsion
+    local A, G = rm:A(U), rm:G(U)
+    local expect = A * x + G * wg.mat { { 0 }, { -k3 * 0.2 ^ 3 } }
+    assert.is_true(maxabs(named:f(x) - expect) <= 1e-13 * maxabs(expect))
+    assert.is_true(maxabs(named:f(x) - combo:f(x)) == 0)
+    -- a name the model does not have lists the ones it does
+    local ok, msg = pcall(wg.system, rm, { U = U, elements = { wg.nl.cubic { dof = "alpha", k3 = 1 } } })
+    assert.is_false(ok)
+    assert.truthy(msg:find("has no coordinate named 'alpha' (its coordinates: bending, torsion", 1, true))
+  end)
+
   it("has named parameters, q, and parameter derivatives", function()
     local sec = lee()
     local sys = sec:system { U = 5, elements = { wg.nl.cubic { dof = 2, k3 = 10, name = "pitch" } } }

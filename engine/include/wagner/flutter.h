@@ -53,7 +53,7 @@ typedef struct wg_flutter_opts {
                         0 (default): the solve stops there */
 } wg_flutter_opts;
 
-/* Fills the defaults above (rho = 1.225, mach = 0). */
+/* Fills the defaults above (rho = WG_RHO_SEA_LEVEL, mach = 0). */
 void wg_flutter_opts_default(wg_flutter_opts *o);
 
 /* One followed root at one point. */

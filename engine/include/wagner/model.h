@@ -34,6 +34,12 @@ extern "C" {
 
 typedef struct wg_model wg_model;
 
+/* The ISA sea-level density (kg/m^3): the one default density of Wagner, for a model that
+ * sets none (read it through wg_model_rho). */
+#define WG_RHO_SEA_LEVEL 1.225
+
+#define WG_MODEL_NAMELEN 64 /* bytes of a coordinate or state name, with its NUL */
+
 /* Q(ik) at reduced frequency k >= 0 and Mach number, into Q (n x n complex, preallocated). */
 typedef wg_status (*wg_model_q_fn)(const wg_model *m, double k, double mach, wg_mat *Q,
                                    wg_err *err);
@@ -51,8 +57,9 @@ struct wg_model {
   wg_mat *M, *B, *K;  /* n x n real, owned by the model (wg_mat_new) */
   double g;           /* uniform hysteretic structural damping (0: none) */
   double bref;        /* reference length for the reduced frequency (m) */
-  double rho;         /* the solvers' default density (kg/m^3); 0: 1.225 (sea level). A
-                         nondimensional section sets the density its mass ratio refers to */
+  double rho;         /* the solvers' default density (kg/m^3); 0: WG_RHO_SEA_LEVEL. A
+                         nondimensional section sets the density its mass ratio refers to.
+                         Read it with wg_model_rho */
   wg_model_q_fn Q;    /* frequency-domain aerodynamics; NULL if the model has none */
   int nx;             /* states of the time-domain form (0: none) */
   wg_model_a_fn A;    /* time-domain state matrix; NULL if none */
@@ -66,6 +73,13 @@ struct wg_model {
   const char *const *field_names;
   double (*field_get)(const wg_model *m, int i);
   wg_model *(*with_field)(const wg_model *m, int i, double v, wg_err *err);
+  /* Names, owned by the model and freed with it. coord: the n generalized coordinates (a
+   * section's "h", "alpha", "beta"; a modal model's mode names; "q1", "q2", ... where the
+   * constructor has none). state: the nx states of the time-domain form, NULL while nx = 0:
+   * the coordinates, their rates ("<coordinate>_dot") and the aerodynamic lag states
+   * ("aero1", ...). Set with wg_model_set_coord_name and wg_model_set_nx. */
+  char (*coord)[WG_MODEL_NAMELEN];
+  char (*state)[WG_MODEL_NAMELEN];
   wg_control *ctl;    /* control inputs and outputs (wagner/control.h), owned by the model and
                          freed with it; NULL: none. Set with wg_model_set_control */
   void *impl;         /* type-specific data, freed by free_impl */
@@ -77,6 +91,23 @@ struct wg_model {
 wg_model *wg_model_new(int n, const char *name, wg_err *err);
 /* Frees the model, its matrices and its impl (NULL is fine; safe on a half-built model). */
 void wg_model_free(wg_model *m);
+
+/* Names coordinate i (0-based) of the model (and, when the model has a time-domain form, its
+ * state and rate). WG_EARG for an index out of range, an empty name or one of
+ * WG_MODEL_NAMELEN bytes or more. */
+wg_status wg_model_set_coord_name(wg_model *m, int i, const char *name, wg_err *err);
+/* Sets the number of states of the time-domain form (nx >= 2n, or 0 for none) and names them:
+ * the coordinates, "<coordinate>_dot", then "aero1", "aero2", ... for the lag states. Every
+ * constructor of a model with a time-domain form calls it (after naming its coordinates). */
+wg_status wg_model_set_nx(wg_model *m, int nx, wg_err *err);
+/* The index (0-based) of the coordinate named `name`, or -1. */
+int wg_model_coord_index(const wg_model *m, const char *name);
+/* Copies the coordinate names of src into dst (same n; the states of dst are renamed). */
+wg_status wg_model_copy_coord_names(wg_model *dst, const wg_model *src, wg_err *err);
+
+/* The model's default density: m->rho when it sets one (> 0), else WG_RHO_SEA_LEVEL (also for
+ * m = NULL). Every solver and the binding take their default density from here. */
+double wg_model_rho(const wg_model *m);
 
 /* Gives the model the control description c (c->n must be the model's n): the model owns c
  * from then on (also on failure, when c is freed) and frees any description it had. NULL
@@ -109,7 +140,7 @@ wg_status wg_model_g(const wg_model *m, double V, double rho, double mach, wg_ma
  * form needs no lag states: with s = ik V / bref,
  *   (M - q (bref/V)^2 Q2) eta'' + (B - q (bref/V) Q1) eta' + (K - q Q0) eta = 0,
  * x = (eta, eta'), nx = 2n. M, B, K and the Q's are copied. rho is the solvers' default
- * density. */
+ * density (0: WG_RHO_SEA_LEVEL, see wg_model_rho). */
 wg_model *wg_model_poly(const wg_mat *M, const wg_mat *B, const wg_mat *K, int nq,
                         const wg_mat *const *Q, double bref, double rho, wg_err *err);
 

@@ -174,6 +174,23 @@ int wg_nl_param_scaled(const wg_nl *e, int i);
 wg_system *wg_system_model(const wg_model *m, int ne, const wg_nl *const *e, double U,
                            double rho, double mach, wg_err *err);
 
+/* How an element is placed on a model's coordinates: by one coordinate (dof_name, a name of
+ * the model's own, wg_model_coord_index; or has_dof and dof, its 1-based number), giving a = e_dof, or by
+ * the weights a; d and w (n each) optional (NULL: none, w = a). dof_name wins over dof, and a
+ * coordinate over a. */
+typedef struct wg_nl_channel {
+  const char *dof_name;    /* NULL: none */
+  int has_dof;             /* 1: dof is given */
+  int dof;                 /* 1-based coordinate number */
+  const double *a, *d, *w; /* n each, or NULL */
+} wg_nl_channel;
+
+/* A new element of t's kind and coefficients (t's own vectors and n are ignored) on the
+ * coordinates of model m through channel c (its coefficients are checked by wg_system_model,
+ * or wg_nl_check). NULL with err on a name the model does not have (the message lists the
+ * ones it has), a dof out of 1..n, or no channel at all. The caller frees it (wg_nl_free). */
+wg_nl *wg_nl_on_model(const wg_nl *t, const wg_model *m, const wg_nl_channel *c, wg_err *err);
+
 /* The i-th element copy of a composed system (0-based; coefficients as given, relative ones
  * unscaled), or NULL when s is not a composed system or i is out of range. Read it; set its
  * coefficients through wg_system_set_param, which keeps the evaluated shadow in step. */

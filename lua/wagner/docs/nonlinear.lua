@@ -1,6 +1,7 @@
 -- Reference entries for nonlinear elements and first-order systems.
-local channel = [[The channel: dof = a coordinate number (1-based) or name ("h", "alpha", "beta" for
-sections and NATA, "h", "theta" for BACT), or a = {weights} for a linear combination of the
+local channel = [[The channel: dof = a coordinate number (1-based) or a name the model gives its
+coordinate ("h", "alpha", "beta" for sections and NATA, "h", "theta" for BACT, a modal model's
+mode names and an RFA model's those of its base, "q1", "q2", ... otherwise), or a = {weights} for a linear combination of the
 model's coordinates u = a . eta (the aileron of seed 000 Eq. 53: the difference of two nodal
 rotations mapped through the modal matrix). The element adds the generalized force -F w to the
 equations of motion, w = a unless w = {...} is given. Springs (poly, cubic, freeplay, pwl)
@@ -76,7 +77,7 @@ prototype.]] },
   { name = "Model:add", sig = "model:add(e1, e2, ...)", summary = "Attaches nonlinear elements that every system of this model carries; returns the model.", text = "" },
   { name = "Model:elements", sig = "list = model:elements()", summary = "The elements attached with Model:add.", text = "" },
   { name = "System:size", sig = "nx, np, nsw = sys:size()", summary = "States, parameters and switching functions.", text = "" },
-  { name = "System:names", sig = "list = sys:names()", summary = "State names: h, alpha, h_dot, alpha_dot, aero1, ..., <element>.z1 (q1.. for modal models).", text = "" },
+  { name = "System:names", sig = "list = sys:names()", summary = "State names: the model's coordinates and their rates (h, alpha, h_dot, alpha_dot; a modal model's mode names, q1.. when unnamed), aero1, ..., <element>.z1.", text = "" },
   { name = "System:params", sig = "names, values = sys:params()", summary = "The parameter names in order, and a table name -> value.", text = "" },
   { name = "System:get", sig = "v = sys:get(name)", summary = "A parameter's value.", text = "" },
   { name = "System:set", sig = "sys:set(name, value) | sys:set{name = value, ...}",
