@@ -31,9 +31,8 @@
 -- `nonlinear` keeps the coefficients of the nonlinear springs and stall model for the issue that
 -- adds them. Data file: loaded with wagner.data.load("nata"), no code runs.
 
-local b, a = 0.135, -0.6847
-local m_W, x_alpha = 2.049, 0.331
-local c_l_alpha = 6.28
+-- Derived quantities are not stored: wagner.model.nata derives I_alpha from I_cg and
+-- c_m_alpha from a and c_l_alpha, so that changing one field gives a consistent model.
 
 return {
   name = "nata",
@@ -52,23 +51,24 @@ return {
     b = "AG13 Table 1", a = "AG13 Table 1", m_W = "AG13 Table 1", m_T = "AG13 Table 1",
     x_alpha = "AG13 Table 1 (= (0.0873 - (b + a b)) / b, SKT00)", c_h = "AG13 Table 1",
     c_alpha = "AG13 Table 1", k_h = "AG13 Table 1 (k_h0)", k_alpha = "AG13 Table 1 (k_alpha0)",
-    I_alpha = "SKT00 via GNH10: 0.0517 + m_W x_alpha^2 b^2",
-    c_l_alpha = "SKT00 via GNH10", c_m_alpha = "SKT00 via GNH10: (1/2 + a) c_l_alpha",
+    I_cg = "SKT00 via GNH10 (I_alpha = 0.0517 + m_W x_alpha^2 b^2)",
+    c_l_alpha = "SKT00 via GNH10",
+    c_m_alpha = "SKT00 via GNH10: (1/2 + a) c_l_alpha, derived by wagner.model.nata",
     span = "AG13 Eqs. 2-3 (none)",
   },
   params = { -- SI
-    b = b,                  -- m, semi-chord
-    a = a,                  -- elastic axis aft of mid-chord, semi-chords
-    m_W = m_W,              -- kg, wing
+    b = 0.135,              -- m, semi-chord
+    a = -0.6847,            -- elastic axis aft of mid-chord, semi-chords
+    m_W = 2.049,            -- kg, wing
     m_T = 12.387,           -- kg, wing and carriage
-    x_alpha = x_alpha,      -- centre of mass aft of the elastic axis, semi-chords
-    I_alpha = 0.0517 + m_W * x_alpha * x_alpha * b * b, -- kg m^2, about the elastic axis
+    x_alpha = 0.331,        -- centre of mass aft of the elastic axis, semi-chords
+    I_cg = 0.0517,          -- kg m^2, about the centre of mass (wagner.model.nata derives
+                            -- I_alpha = I_cg + m_W (x_alpha b)^2 from it, so x_alpha can change)
     c_h = 27.43,            -- kg/s
     c_alpha = 0.036,        -- kg m^2/s
     k_h = 2844.4,           -- N/m
     k_alpha = 6.833,        -- N m/rad
-    c_l_alpha = c_l_alpha,  -- per rad
-    c_m_alpha = (0.5 + a) * c_l_alpha, -- per rad, about the elastic axis
+    c_l_alpha = 6.28,       -- per rad
     span = 1,               -- m (none, as in AG13)
   },
   rho = 1.225,              -- kg/m^3, the density of AG13 Table 1 (an analysis parameter)

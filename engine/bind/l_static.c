@@ -32,12 +32,12 @@ static const char *const bact_names[] = {
 
 #define NF(x) {#x, offsetof(wg_nata_params, x)}
 static const field nata_fields[] = {NF(b),   NF(a),       NF(m_W),       NF(m_T),
-                                    NF(x_alpha), NF(I_alpha), NF(c_h),   NF(c_alpha),
+                                    NF(x_alpha), NF(I_alpha), NF(I_cg),  NF(c_h),   NF(c_alpha),
                                     NF(k_h), NF(k_alpha), NF(c_l_alpha), NF(c_m_alpha),
                                     NF(span)};
 #undef NF
 static const char *const nata_names[] = {"b",       "a",       "m_W", "m_T",     "x_alpha",
-                                         "I_alpha", "c_h",     "c_alpha", "k_h", "k_alpha",
+                                         "I_alpha", "I_cg",    "c_h",     "c_alpha", "k_h", "k_alpha",
                                          "c_l_alpha", "c_m_alpha", "span", NULL};
 
 /* The constructor's one argument: nil or a table of named numbers (finite). */
@@ -75,14 +75,33 @@ static int l_bact(lua_State *L) {
   return 1;
 }
 
+/* the NATA parameters from the table at 1: the defaults, the fields given, then the derived
+ * fields that were not given */
+static void nata_params(lua_State *L, const char *fn, wg_nata_params *p) {
+  wg_nata_defaults(p);
+  read_fields(L, fn, nata_fields, sizeof nata_fields / sizeof nata_fields[0], nata_names, p);
+  if (given(L, "I_alpha") && given(L, "I_cg"))
+    wg_error(L, fn, "give I_alpha (about the elastic axis) or I_cg (about the centre of mass), "
+             "not both");
+  wg_nata_derive(p, !given(L, "I_alpha"), !given(L, "c_m_alpha"));
+}
+
+/* wagner.model.nata_params([t]) -> the complete parameter table wagner.model.nata(t) uses */
+static int l_nata_params(lua_State *L) {
+  wg_nata_params p;
+  nata_params(L, "wagner.model.nata_params", &p);
+  lua_createtable(L, 0, (int)(sizeof nata_fields / sizeof nata_fields[0]));
+  for (size_t i = 0; i < sizeof nata_fields / sizeof nata_fields[0]; i++) {
+    lua_pushnumber(L, *(const double *)((const char *)&p + nata_fields[i].offset));
+    lua_setfield(L, -2, nata_fields[i].name);
+  }
+  return 1;
+}
+
 static int l_nata(lua_State *L) {
   const char *fn = "wagner.model.nata";
   wg_nata_params p;
-  wg_nata_defaults(&p);
-  read_fields(L, fn, nata_fields, sizeof nata_fields / sizeof nata_fields[0], nata_names, &p);
-  /* derived defaults follow the fields they derive from */
-  if (!given(L, "I_alpha")) p.I_alpha = 0.0517 + p.m_W * p.x_alpha * p.x_alpha * p.b * p.b;
-  if (!given(L, "c_m_alpha")) p.c_m_alpha = (0.5 + p.a) * p.c_l_alpha;
+  nata_params(L, fn, &p);
   lua_settop(L, 1);
   l_Model *u = wg_newmodel(L);
   wg_err err;
@@ -337,6 +356,8 @@ void wg_open_static(lua_State *L, int core) {
   lua_setfield(L, -2, "bact");
   lua_pushcfunction(L, l_nata);
   lua_setfield(L, -2, "nata");
+  lua_pushcfunction(L, l_nata_params);
+  lua_setfield(L, -2, "nata_params");
   lua_pop(L, 1);
   luaL_newlib(L, static_funcs);
   lua_setfield(L, core, "static");

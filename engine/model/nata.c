@@ -21,10 +21,15 @@ void wg_nata_defaults(wg_nata_params *p) {
   p->k_alpha = 6.833;
   /* Not in the seed's copy: Strganac, Ko & Thompson (2000) as tabulated by Ghommem, Nayfeh &
    * Hajj (2010); see models/nata.lua */
-  p->I_alpha = 0.0517 + p->m_W * p->x_alpha * p->x_alpha * p->b * p->b;
+  p->I_cg = 0.0517;
   p->c_l_alpha = 6.28;
-  p->c_m_alpha = (0.5 + p->a) * p->c_l_alpha;
   p->span = 1.0;
+  wg_nata_derive(p, 1, 1);
+}
+
+void wg_nata_derive(wg_nata_params *p, int derive_I_alpha, int derive_c_m_alpha) {
+  if (derive_I_alpha) p->I_alpha = p->I_cg + p->m_W * p->x_alpha * p->x_alpha * p->b * p->b;
+  if (derive_c_m_alpha) p->c_m_alpha = (0.5 + p->a) * p->c_l_alpha;
 }
 
 typedef struct nata_data {

@@ -59,9 +59,13 @@ function wagner.nl.nata_stall(opts)
   end
   local p = opts.params
   if type(p) ~= "table" then error(fn .. ": field 'params' must be the NATA parameter table (models/nata.lua: params)", 2) end
-  for _, k in ipairs { "b", "a", "c_l_alpha", "c_m_alpha" } do
+  for _, k in ipairs { "b", "a", "c_l_alpha" } do
     if type(p[k]) ~= "number" then error(string.format("%s: params.%s must be a number", fn, k), 2) end
   end
+  -- the derived fields (c_m_alpha) as wagner.model.nata derives them
+  local ok, full = pcall(core.model.nata_params, p)
+  if not ok then error((tostring(full):gsub("^wagner%.model%.nata_params", fn)), 2) end
+  p = full
   if type(opts.c_s) ~= "number" then error(fn .. ": field 'c_s' (the stall coefficient) must be a number", 2) end
   local s = p.span or 1
   return core.nl.stall {

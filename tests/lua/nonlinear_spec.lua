@@ -205,7 +205,9 @@ describe("wagner.system on a model", function()
     local U, rho, s = 11, 1.225, p.span
     local aeff = al + hd / U + (0.5 - p.a) * p.b * ad / U
     local Lnl = rho * U ^ 2 * p.b * s * p.c_l_alpha * (-cs * aeff ^ 3)
-    local Mnl = rho * U ^ 2 * p.b ^ 2 * s * p.c_m_alpha * (-cs * aeff ^ 3)
+    local c_m_alpha = wg.model.nata_params(p).c_m_alpha -- derived: (1/2 + a) c_l_alpha
+    assert.equal((0.5 + p.a) * p.c_l_alpha, c_m_alpha)
+    local Mnl = rho * U ^ 2 * p.b ^ 2 * s * c_m_alpha * (-cs * aeff ^ 3)
     local Ms = 0 -- the spring beyond its linear term: sum_{i >= 2} k_i alpha^i
     for i = 2, #kp do Ms = Ms + kp[i] * al ^ i end
     local A, G = m:A(U, rho), m:G(U, rho)

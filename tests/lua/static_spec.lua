@@ -63,7 +63,8 @@ describe("wagner.static.divergence", function()
     -- NATA: a = -0.6847 puts the elastic axis ahead of the quarter chord: c_m_alpha < 0, and the
     -- one finite eigenvalue is k_alpha / (2 b^2 c_m_alpha) = -161.617 Pa
     local p = wg.data.load("nata").params
-    local qneg = p.k_alpha / (2 * p.b ^ 2 * p.c_m_alpha)
+    local c_m_alpha = (0.5 + p.a) * p.c_l_alpha -- the moment of the lift at the quarter chord
+    local qneg = p.k_alpha / (2 * p.b ^ 2 * c_m_alpha)
     assert.is_true(math.abs(qneg - (-161.617)) < 5e-4)
     assert.equal("wagner.static.divergence: no divergence: no positive real eigenvalue of (K, Q(0)) "
                  .. "(the nata model's eigenvalues: 1 real <= 0, nearest zero q = -161.617; 0 complex; "
@@ -223,6 +224,18 @@ describe("wagner.model.bact and wagner.model.nata", function()
     assert.is_true(rel(M(2, 2), 0.0517 + 2.049 * 0.2 ^ 2 * 0.135 ^ 2) < 1e-14)
     local M3 = wg.model.nata { I_alpha = 0.07 }:matrices()
     assert.equal(0.07, M3(2, 2))
+    -- the bundled parameter set stores I_cg, not I_alpha: changing x_alpha alone changes
+    -- I_alpha = I_cg + m_W (x_alpha b)^2 with it (it used to keep the inertia of x_alpha = 0.331)
+    local p = {}
+    for k, v in pairs(wg.data.load("nata").params) do p[k] = v end
+    assert.is_nil(p.I_alpha)
+    p.x_alpha = 0.25
+    local M4 = wg.model.nata(p):matrices()
+    assert.is_true(rel(M4(2, 2), 0.0517 + 2.049 * 0.25 ^ 2 * 0.135 ^ 2) < 1e-14)
+    local full = wg.model.nata_params(p)
+    assert.equal(M4(2, 2), full.I_alpha)
+    assert.equal((0.5 + p.a) * p.c_l_alpha, full.c_m_alpha)
+    assert.truthy(errmsg(wg.model.nata, { I_alpha = 0.07, I_cg = 0.05 }):find("give I_alpha", 1, true))
     -- span scales the aerodynamics only
     local s = wg.model.nata { span = 0.6 }
     assert.is_true(s:Q(0.1):close(0.6 * wg.model.nata():Q(0.1), 1e-14, 0))
@@ -234,7 +247,7 @@ describe("wagner.model.bact and wagner.model.nata", function()
                  .. "CM_alphadot, CL_q, CM_q, CL_delta, CM_delta)",
                  errmsg(wg.model.bact, { mass = 1 }))
     assert.equal("wagner.model.nata: unknown option 'rho' (allowed: b, a, m_W, m_T, x_alpha, "
-                 .. "I_alpha, c_h, c_alpha, k_h, k_alpha, c_l_alpha, c_m_alpha, span)",
+                 .. "I_alpha, I_cg, c_h, c_alpha, k_h, k_alpha, c_l_alpha, c_m_alpha, span)",
                  errmsg(wg.model.nata, { rho = 1.225 }))
     assert.equal("wagner.model.bact: option 'm' must be a number, got string",
                  errmsg(wg.model.bact, { m = "6" }))

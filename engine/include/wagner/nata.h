@@ -35,6 +35,8 @@ typedef struct wg_nata_params {
   double m_T;        /* total plunging mass, wing and carriage (kg) */
   double x_alpha;    /* centre of mass aft of the elastic axis, in semi-chords */
   double I_alpha;    /* pitch inertia about the elastic axis (kg m^2) */
+  double I_cg;       /* pitch inertia about the centre of mass (kg m^2): what the apparatus's
+                        identification gives; I_alpha = I_cg + m_W (x_alpha b)^2 */
   double c_h;        /* plunge damping (kg/s) */
   double c_alpha;    /* pitch damping (kg m^2/s) */
   double k_h;        /* linear plunge stiffness k_h0 (N/m) */
@@ -47,6 +49,11 @@ typedef struct wg_nata_params {
 /* Seed 001's Table 1 with I_alpha, c_l_alpha, c_m_alpha = (1/2 + a) c_l_alpha from Strganac
  * et al. (models/nata.lua gives the sources), span 1. */
 void wg_nata_defaults(wg_nata_params *p);
+
+/* The derived fields from the ones they derive from, where derive_* is set:
+ * I_alpha = I_cg + m_W (x_alpha b)^2 and c_m_alpha = (1/2 + a) c_l_alpha (the moment of the
+ * lift at the quarter chord about the elastic axis). */
+void wg_nata_derive(wg_nata_params *p, int derive_I_alpha, int derive_c_m_alpha);
 
 /* Builds the model; NULL on failure with err naming the parameter and its value (every
  * parameter finite; b, m_W, m_T, I_alpha, k_h, k_alpha, span > 0; c_h, c_alpha >= 0;

@@ -29,6 +29,10 @@ derivatives belong to one Mach number). The control input "delta" and the output
 and "moment" (N m) serve wagner.static.reversal and wagner.static.response. Defaults give
 q_D = 20.34 kPa and q_R = 169.3 kPa.]] },
 
+  { name = "wagner.model.nata_params", sig = "p = wagner.model.nata_params{ field = value, ... }",
+    summary = "The complete NATA parameter table wagner.model.nata builds from the same fields: defaults filled in, I_alpha and c_m_alpha derived where not given.",
+    text = "" },
+
   { name = "wagner.model.nata", sig = "model = wagner.model.nata{ field = value, ... }",
     summary = "The Texas A&M NATA pitch-plunge apparatus, linearised, quasi-steady aerodynamics on the effective angle of attack.",
     text = [[Abdelkefi & Ghommem (2013, seed 001) Eqs. 1-9 without the nonlinear springs and stall
@@ -40,8 +44,9 @@ unknown fields are an error. Defaults (models/nata.lua has the sources):
   a = -0.6847             elastic axis aft of mid-chord, semi-chords
   m_W = 2.049 kg, m_T = 12.387 kg       wing, and wing plus carriage
   x_alpha = 0.331         c.g. aft of the elastic axis, semi-chords
-  I_alpha                 kg m^2; default 0.0517 + m_W x_alpha^2 b^2 (= 0.05579), with the
-                          fields as given
+  I_cg = 0.0517 kg m^2    pitch inertia about the centre of mass
+  I_alpha                 kg m^2 about the elastic axis; default I_cg + m_W x_alpha^2 b^2
+                          (= 0.05579) with the fields as given (give I_alpha or I_cg, not both)
   c_h = 27.43 kg/s, c_alpha = 0.036 kg m^2/s   viscous damping
   k_h = 2844.4 N/m, k_alpha = 6.833 N m/rad    linear spring stiffnesses k_h0, k_alpha0
   c_l_alpha = 6.28        per rad
