@@ -6,11 +6,12 @@ local files = require "wagner.files"
 
 local cli = {}
 
---- cli.parse(arg, usage [, flags]) -> {json = bool, csv = dir or nil, rest = {...}, <flag> = bool}.
--- flags lists a script's own boolean options ({quick = true} accepts --quick). Unknown
--- options are an error that names them; --help prints usage and exits.
+--- cli.parse(arg, usage [, flags]) -> {json = bool, csv = dir or nil, plot = file or nil,
+-- rest = {...}, <flag> = bool}. flags lists a script's own boolean options ({quick = true}
+-- accepts --quick). --plot FILE asks for the script's figure (wagner.plot; .png, .svg, .pdf).
+-- Unknown options are an error that names them; --help prints usage and exits.
 function cli.parse(argv, usage, flags)
-  local o = { json = false, csv = nil, rest = {} }
+  local o = { json = false, csv = nil, plot = nil, rest = {} }
   local i = 1
   argv = argv or {}
   while i <= #argv do
@@ -21,6 +22,10 @@ function cli.parse(argv, usage, flags)
       i = i + 1
       o.csv = argv[i]
       if not o.csv then error("--csv needs a directory", 0) end
+    elseif a == "--plot" then
+      i = i + 1
+      o.plot = argv[i]
+      if not o.plot then error("--plot needs a file name (.png, .svg or .pdf)", 0) end
     elseif a == "--help" or a == "-h" then
       print(usage)
       os.exit(0)
@@ -78,6 +83,20 @@ function cli.write_csv(o, name, header, rows)
   if not path then return nil end
   files.write(path, files.csv_text(header, rows), "wagner.cli.write_csv")
   return path
+end
+
+--- cli.plot(opts, make) -> path or nil: when --plot FILE was given, saves the figure that
+-- make() returns (a wagner.Figure, or a result with :plot) to FILE and says so on stdout (on
+-- stderr with --json, whose last stdout line is the JSON object).
+function cli.plot(opts, make)
+  if not opts.plot then return nil end
+  local fig = make()
+  local mt = getmetatable(fig)
+  if not (type(mt) == "table" and mt.__name == "wagner.Figure") then fig = fig:plot {} end
+  fig:save(opts.plot)
+  local out = opts.json and io.stderr or io.stdout
+  out:write("figure written to ", opts.plot, "\n")
+  return opts.plot
 end
 
 --- cli.finish(opts, summary): prints the JSON line when asked.

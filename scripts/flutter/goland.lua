@@ -2,7 +2,7 @@
 -- with tabulated strip-theory Theodorsen aerodynamics by p-k and k, and by the p-method on a
 -- rational function approximation of the table (P-LS), at sea level.
 --
---   wagner scripts/flutter/goland.lua [--json] [--csv DIR]
+--   wagner scripts/flutter/goland.lua [--json] [--csv DIR] [--plot FILE]   (--plot: p-k V-g and V-f)
 --
 -- JSON keys: flutter_speed (m/s) and flutter_frequency (Hz) by p-k, flutter_omega (rad/s),
 -- k_method_flutter_speed, pls_roger_flutter_speed and pls_minstate_flutter_speed (m/s), the
@@ -10,7 +10,7 @@
 local wg = require "wagner"
 local cli = require "wagner.cli"
 
-local opts = cli.parse(arg, "usage: wagner scripts/flutter/goland.lua [--json] [--csv DIR]")
+local opts = cli.parse(arg, "usage: wagner scripts/flutter/goland.lua [--json] [--csv DIR] [--plot FILE]")
 local d = wg.data.load("goland/goland")
 local model = wg.model.from_op4 { file = wg.data.models_dir() .. "/goland/goland.op4", k = d.k, bref = d.bref }
 local V = wg.linspace(20, 200, 91)
@@ -41,6 +41,7 @@ end
 local f = pk.flutter[1]
 print(string.format("flutter at %.2f m/s, %.2f rad/s (published strip theory: %g m/s, %g rad/s)",
   f.V, f.omega, d.reference.flutter.speed, d.reference.flutter.frequency))
+cli.plot(opts, function() return wg.plot.vg(pk, { title = "Goland wing, p-k (sea level)" }) end)
 cli.finish(opts, {
   flutter_speed = f.V, flutter_frequency = f.f, flutter_omega = f.omega,
   k_method_flutter_speed = rk.flutter[1] and rk.flutter[1].V,

@@ -1,7 +1,9 @@
 -- The Lee et al. pitch-plunge airfoil (seed 000 Sec. V and appendix): linear flutter by the
 -- p-method on the 8-state Wagner model, and by p-k and k with exact Theodorsen aerodynamics.
 --
---   wagner scripts/flutter/lee.lua [--json] [--csv DIR]
+--   wagner scripts/flutter/lee.lua [--json] [--csv DIR] [--plot FILE]
+--
+-- --plot FILE draws the V-g and V-f diagrams of the p-method (Wagner aerodynamics).
 --
 -- The model is nondimensional (b = 1, omega_alpha = 1): speeds are U* = V/(b omega_alpha) and
 -- frequencies omega/omega_alpha. JSON keys: flutter_speed (U*, p-method on the Wagner model),
@@ -11,7 +13,7 @@
 local wg = require "wagner"
 local cli = require "wagner.cli"
 
-local opts = cli.parse(arg, "usage: wagner scripts/flutter/lee.lua [--json] [--csv DIR]")
+local opts = cli.parse(arg, "usage: wagner scripts/flutter/lee.lua [--json] [--csv DIR] [--plot FILE]")
 local data = wg.data.load("lee_airfoil")
 local V = wg.linspace(0.5, 8, 76)
 
@@ -46,6 +48,7 @@ if f2 then
     f2.V, 100 * (1 - f2.V / f1.V)))
 end
 if opts.csv then print("V-g / V-f data written to " .. opts.csv) end
+cli.plot(opts, function() return wg.plot.vg(rp, { title = "Lee airfoil, p-method (Wagner aerodynamics)" }) end)
 
 cli.finish(opts, {
   flutter_speed = f1.V, flutter_frequency = f1.omega, flutter_k = f1.k,

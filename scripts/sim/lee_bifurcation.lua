@@ -2,7 +2,7 @@
 -- stiffness beta_alpha = 80 (seed 000, Dimitriadis 2008, Sec. V, Fig. 1): LCO amplitudes and
 -- frequency against U*/U*_L by time integration at each speed.
 --
---   wagner scripts/sim/lee_bifurcation.lua [--quick] [--json] [--csv DIR]
+--   wagner scripts/sim/lee_bifurcation.lua [--quick] [--json] [--csv DIR] [--plot FILE]
 --
 -- Published (seed 000): a supercritical Hopf bifurcation at U*_L = 6.29 (6.2851, Lee et al.
 -- 1999); the LCO branch folds at U*/U*_L = 2.35 and, as an upper branch, back at 1.85 (by
@@ -46,7 +46,7 @@
 local wg = require "wagner"
 local cli = require "wagner.cli"
 
-local opts = cli.parse(arg, "usage: wagner scripts/sim/lee_bifurcation.lua [--quick] [--json] [--csv DIR]",
+local opts = cli.parse(arg, "usage: wagner scripts/sim/lee_bifurcation.lua [--quick] [--json] [--csv DIR] [--plot FILE]",
                        { quick = true })
 
 local sec = wg.model.section(wg.data.load("lee_airfoil"))
@@ -206,6 +206,27 @@ if path then
   fh:close()
   print("diagram written to " .. path)
 end
+
+-- the brute-force diagram: the pitch amplitude of every sweep's points against U*/U*_L, one
+-- series per sweep and direction
+cli.plot(opts, function()
+  local fig = wg.plot.figure { title = "Lee airfoil, brute-force bifurcation diagram" }
+  local p = fig:panel { xlabel = "U*/U*_L", ylabel = "pitch amplitude (deg)" }
+  for _, s in ipairs(sweeps) do
+    local by = {}
+    for _, r in ipairs(s.d.rows) do
+      local key = s.name .. ", " .. r.direction
+      local c = by[key] or { x = {}, y = {} }
+      c.x[#c.x + 1], c.y[#c.y + 1] = ratio(r), math.deg(r.amp.alpha)
+      by[key] = c
+    end
+    local keys = {}
+    for k in pairs(by) do keys[#keys + 1] = k end
+    table.sort(keys)
+    for _, k in ipairs(keys) do p:points(by[k].x, by[k].y, { label = k }) end
+  end
+  return fig
+end)
 
 local top_up = up[#up]
 cli.finish(opts, {

@@ -5,7 +5,7 @@
 -- from the initial condition onto the LCO's single fixed point.
 --
 --   wagner scripts/sim/lee_phase.lua [--ratio R] [--alpha0 A] [--t T] [--method M] [--dt DT]
---                                    [--cycles N] [--json] [--csv DIR]
+--                                    [--cycles N] [--json] [--csv DIR] [--plot FILE]
 --
 -- Nondimensional: time omega_alpha t, U* = V/(b omega_alpha), h per semichord b, alpha in rad,
 -- rates per unit of omega_alpha t. U*_L by the p-method on the linear model (6.2851).
@@ -29,9 +29,10 @@ local wg = require "wagner"
 local cli = require "wagner.cli"
 
 local usage = [[usage: wagner scripts/sim/lee_phase.lua [--ratio R] [--alpha0 A] [--t T] [--method M]
-         [--dt DT] [--cycles N] [--json] [--csv DIR]
+         [--dt DT] [--cycles N] [--json] [--csv DIR] [--plot FILE]
   --ratio U*/U*_L (1.6)   --alpha0 initial pitch, rad (0.1)   --t time, omega_alpha t (2000)
-  --method integrator (dop853)   --dt output spacing (0.05)   --cycles LCO periods shown (3)]]
+  --method integrator (dop853)   --dt output spacing (0.05)   --cycles LCO periods shown (3)
+  --plot FILE  the two portraits and the Poincare section]]
 
 
 -- value options (--name value) are taken out before cli.parse sees the boolean ones
@@ -166,6 +167,20 @@ if n > 0 then
   print(string.format("last point alpha = %.8f rad; the LCO analysis' pitch maximum %.8f rad", last.alpha, r.max.alpha))
 end
 if opts.csv then print("portraits and section written to " .. opts.csv) end
+cli.plot(opts, function()
+  local fig = wg.plot.figure { cols = 3, width = 1500, height = 500,
+                               title = string.format("Lee airfoil, U*/U*_L = %g", v.ratio) }
+  local a, ad, h, hd = {}, {}, {}, {}
+  for k = first, np do
+    h[#h + 1], a[#a + 1], hd[#hd + 1], ad[#ad + 1] = X(k, 1), X(k, 2), X(k, 3), X(k, 4)
+  end
+  fig:panel { title = "pitch", xlabel = "alpha (rad)", ylabel = "alpha'", key = "off" }:line(a, ad)
+  fig:panel { title = "plunge", xlabel = "h / b", ylabel = "h'", key = "off" }:line(h, hd)
+  local pa, ph = {}, {}
+  for k, p in ipairs(sec_pts) do pa[k], ph[k] = p.alpha, p.h end
+  fig:panel { title = "Poincare section alpha' = 0", xlabel = "alpha (rad)", ylabel = "h / b", key = "off" }:points(pa, ph)
+  return fig
+end)
 
 cli.finish(opts, {
   ratio = v.ratio, U = U, flutter_speed = UL, kind = r.kind, period = period,

@@ -26,10 +26,10 @@ local wg = require "wagner"
 local cli = require "wagner.cli"
 
 local usage = [[usage: wagner scripts/sim/lee_time_history.lua [--ratio R] [--alpha0 A] [--t T]
-         [--method M] [--dt DT] [--json] [--csv DIR]
+         [--method M] [--dt DT] [--json] [--csv DIR] [--plot FILE]
   --ratio   U*/U*_L (default 1.6)        --alpha0  initial pitch, rad (default 0.1)
   --t       time, omega_alpha t (2000)   --method  integrator (dop853)
-  --dt      output spacing (0.05)]]
+  --dt      output spacing (0.05)         --plot    the pitch and plunge time histories]]
 
 
 -- value options (--name value) are taken out before cli.parse sees the boolean ones
@@ -91,5 +91,8 @@ end
 print(string.format("pitch amplitude %10.5f rad             %10.3f deg", r.amp.alpha, math.deg(r.amp.alpha)))
 print(string.format("plunge amplitude %9.5f (h / b)", r.amp.h))
 if path then print("time history written to " .. path) end
+cli.plot(opts, function()
+  return wg.plot.time(tr, { states = { "alpha", "h" }, title = string.format("Lee airfoil, U*/U*_L = %g", v.ratio) })
+end)
 
 cli.finish(opts, summary)

@@ -157,4 +157,23 @@ describe("wagner.plot", function()
       assert.truthy(tostring(msg):find(c[2], 1, true), tostring(msg))
     end
   end)
+
+  it("is drawn by the scripts given --plot FILE (and --json still ends with the JSON line)", function()
+    local testutil = require "testutil"
+    for _, case in ipairs {
+      { "flutter/lee.lua", 800, 600, "" },
+      { "flutter/nata.lua", 800, 600, "" },
+      { "sim/lee_time_history.lua", 800, 500, "--t 300" },
+      { "sim/lee_phase.lua", 1500, 500, "--t 300" },
+    } do
+      local p = tmp(".png")
+      local j, out = testutil.run_script(case[1], case[4] .. " --json --plot " .. p)
+      assert.truthy(out:find("figure written to " .. p, 1, true), out)
+      assert.equal("table", type(j))
+      local w, h, n = png_size(p)
+      assert.same({ case[2], case[3] }, { w, h }, case[1])
+      assert.is_true(n > 10000, case[1] .. ": " .. n .. " bytes")
+      cleanup(p)
+    end
+  end)
 end)
