@@ -516,6 +516,24 @@ static int runargs(lua_State *L, char **argv, int n) {
 /* }====================================================================== */
 
 /* Everything runs here, in protected mode. Returns true (pushed) on success. */
+/* `wagner test [options] [DIR|FILE ...]`: the user's regression suites (lua/wagner/testing.lua).
+ * A script named "test" runs as ./test. */
+static int run_tests(lua_State *L, int argc, char **argv) {
+  luaL_openlibs(L);
+  setup_engine(L, 0);
+  createargtable(L, argv, argc, 1);
+  lua_gc(L, LUA_GCRESTART);
+  lua_gc(L, LUA_GCGEN, 0, 0);
+  if (load_engine(L) != LUA_OK) return 0;
+  lua_getglobal(L, "require");
+  lua_pushliteral(L, "wagner.testing");
+  if (wg_app_report(L, wg_app_docall(L, 1, 1)) != LUA_OK) return 0;
+  lua_getfield(L, -1, "main");
+  lua_getglobal(L, "arg");
+  if (wg_app_report(L, wg_app_docall(L, 1, 1)) != LUA_OK) return 0;
+  return 1; /* main's result: true when every check passed */
+}
+
 static int pmain(lua_State *L) {
   int argc = (int)lua_tointeger(L, 1);
   char **argv = (char **)lua_touserdata(L, 2);
@@ -524,6 +542,8 @@ static int pmain(lua_State *L) {
   int optlim = (script > 0) ? script : argc;
   int noenv;
   luaL_checkversion(L);
+  if (argv[0] != NULL && argv[1] != NULL && strcmp(argv[1], "test") == 0)
+    return run_tests(L, argc, argv);
   if (args == has_error) {
     print_usage(stderr, argv[script]);
     return 0;

@@ -114,5 +114,6 @@ end
 --- JSON encoding and decoding (dkjson), for --json output of scripts.
 wagner.json = require "wagner.json"
 wagner.plot = require "wagner.plot" -- figures through gnuplot
+wagner.testing = require "wagner.testing" -- checks for user regression suites (wagner test)
 
 return wagner

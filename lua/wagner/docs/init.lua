@@ -23,6 +23,7 @@ docs.areas = {
   { module = "rom", title = "Reduced-order models: RBF networks and NARX ROMs" },
   { module = "aero", title = "Dynamic stall (Leishman-Beddoes)" },
   { module = "plot", title = "Plots (gnuplot)" },
+  { module = "testing", title = "Regression suites (wagner test)" },
   { module = "repl", title = "The REPL helpers" },
 }
 
