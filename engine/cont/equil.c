@@ -78,6 +78,7 @@
 #include "wagner/cont.h"
 #include "wagner/mat.h"
 #include "deriv.h"
+#include "iter.h"
 
 #define COL LAPACK_COL_MAJOR
 
@@ -690,6 +691,219 @@ static wg_status locate_lp(wg_system *s, int ip, eqw *w, const wg_cont_opts *o, 
   return WG_OK; /* the best estimate after 40 iterations */
 }
 
+/* The equilibrium problem run by the continuation iterator (iter.h): the current point y, tau
+ * (mu its eigenvalues), the trial ytry, tnew; begin saves the current point as yprev, tprev. */
+typedef struct eqprob {
+  wg_system *s;
+  const wg_cont_opts *o;
+  int ip, nuz, maxsp;
+  eqw w;
+  special *sp;
+  wg_hopf *hb;
+  int iters;       /* the trial's corrector iterations */
+  double dsused;   /* the arclength that reached the trial */
+  long newton;     /* corrector iterations of every trial, rejected ones included */
+} eqprob;
+
+static void eq_begin(void *ctx) {
+  eqprob *q = ctx;
+  eqw *w = &q->w;
+  memcpy(w->yprev, w->y, (size_t)w->N * sizeof *w->y);
+  memcpy(w->tprev, w->tau, (size_t)w->N * sizeof *w->tau);
+  memcpy(w->muprev, w->mu, (size_t)w->n * sizeof *w->mu);
+}
+
+static wg_status eq_correct(void *ctx, double ds, double *kappa, int *fatal, wg_err *err) {
+  eqprob *q = ctx;
+  eqw *w = &q->w;
+  const wg_cont_opts *o = q->o;
+  int n = w->n, N = w->N;
+  double cval;
+  if (o->natural) {
+    double tp = w->tprev[n];
+    if (fabs(tp) < 1e-12) {
+      *fatal = 1;
+      return wg_err_set(err, WG_ENOCONV,
+                        "natural-parameter continuation stopped at a fold near %s = %.10g",
+                        q->s->pname[q->ip], w->y[n]);
+    }
+    memset(w->bw, 0, (size_t)N * sizeof *w->bw);
+    w->bw[n] = 1.0;
+    double sg = tp > 0 ? 1.0 : -1.0;
+    cval = w->yprev[n] + sg * ds;
+    for (int i = 0; i < N; i++) w->ytry[i] = w->yprev[i] + (ds / fabs(tp)) * w->tprev[i];
+  } else {
+    memcpy(w->bw, w->tprev, (size_t)N * sizeof *w->bw);
+    cval = dot(N, w->tprev, w->yprev) + ds;
+    for (int i = 0; i < N; i++) w->ytry[i] = w->yprev[i] + ds * w->tprev[i];
+  }
+  int iters = 0;
+  wg_status st = correct(q->s, q->ip, w, w->ytry, w->bw, cval, o->max_newton, o->newton_tol,
+                         &iters, kappa, err);
+  q->iters = iters;
+  q->newton += iters;
+  q->dsused = ds;
+  if (st == WG_OK) st = tangent(q->s, q->ip, w, w->ytry, w->tprev, w->tnew, err);
+  if (st == WG_EINTR || st == WG_ECALLBACK) *fatal = 1;
+  if (st == WG_OK && o->natural)
+    q->dsused = dot(N, w->tprev, w->ytry) - dot(N, w->tprev, w->yprev);
+  return st;
+}
+
+static void eq_reject(void *ctx) {
+  eqprob *q = ctx;
+  wg_err e2;
+  wg_system_set_param(q->s, q->ip, q->w.yprev[q->w.n], &e2);
+}
+
+static double eq_param(void *ctx, int trial) {
+  const eqw *w = &((eqprob *)ctx)->w;
+  return trial ? w->ytry[w->n] : w->y[w->n];
+}
+
+static double eq_period(void *ctx, int trial) {
+  (void)ctx, (void)trial;
+  return 0.0;
+}
+
+/* The trial recomputed at p = bound from the linear interpolation of the step. */
+static wg_status eq_bound(void *ctx, double pb_, wg_err *err) {
+  eqprob *q = ctx;
+  eqw *w = &q->w;
+  int n = w->n, N = w->N;
+  double t = (pb_ - w->yprev[n]) / (w->ytry[n] - w->yprev[n]);
+  for (int i = 0; i < N; i++) w->yp[i] = w->yprev[i] + t * (w->ytry[i] - w->yprev[i]);
+  w->yp[n] = pb_;
+  memset(w->bw, 0, (size_t)N * sizeof *w->bw);
+  w->bw[n] = 1.0;
+  int itb;
+  double thb;
+  wg_status st = correct(q->s, q->ip, w, w->yp, w->bw, pb_, q->o->max_newton + 4,
+                         q->o->newton_tol, &itb, &thb, err);
+  if (st == WG_OK) st = tangent(q->s, q->ip, w, w->yp, w->tprev, w->tnew, err);
+  if (st != WG_OK) return st;
+  memcpy(w->ytry, w->yp, (size_t)N * sizeof *w->yp);
+  q->iters = itb;
+  q->dsused = dot(N, w->tprev, w->ytry) - dot(N, w->tprev, w->yprev);
+  return WG_OK;
+}
+
+/* The trial's eigenvalues, then LP, HB and UZ between yprev and it (inserted in order). */
+static wg_status eq_events(void *ctx, wg_branch *b, wg_label *lab, wg_err *err) {
+  eqprob *q = ctx;
+  eqw *w = &q->w;
+  wg_system *s = q->s;
+  const wg_cont_opts *o = q->o;
+  int n = w->n, N = w->N, ip = q->ip, nuz = q->nuz, maxsp = q->maxsp;
+  special *sp = q->sp;
+  wg_hopf *hb = q->hb;
+  double dsused = q->dsused;
+  wg_err e2;
+  wg_status st;
+  *lab = WG_LB_NONE;
+  /* the new point: eigenvalues (w->J is at ytry after tangent()) */
+  if ((st = eig_sorted(&w->eig, w->J, w->mu, err)) != WG_OK) return st;
+  memcpy(w->y, w->ytry, (size_t)N * sizeof *w->y);
+  memcpy(w->tau, w->tnew, (size_t)N * sizeof *w->tau);
+  double complex *munew = w->mu;
+  int nsp = 0;
+  if (o->detect) {
+    /* LP */
+    if ((w->tprev[n] > 0) != (w->tau[n] > 0) && w->tprev[n] != 0.0 && !o->natural) {
+      special *z = &sp[nsp];
+      double sig;
+      /* locate_lp uses w->tnew and w->J, w->M as scratch: y's data is already copied */
+      wg_err_clear(&e2);
+      wg_status sl = locate_lp(s, ip, w, o, dsused, w->tprev[n], w->tau[n], z->x, &sig, &e2);
+      if (sl == WG_OK && isfinite(sig)) {
+        z->frac = sig / dsused;
+        z->p = z->x[n], z->ds = sig, z->tp = 0.0, z->stable = -1, z->lb = WG_LB_LP;
+        /* eigenvalues at the LP: w->J is at the LP after the last tangent() */
+        if (eig_sorted(&w->eig, w->J, z->mu, &e2) == WG_OK) nsp++;
+      }
+    }
+    /* HB */
+    int na0, nc0, na1, nc1;
+    count_unstable(n, w->muprev, &na0, &nc0);
+    count_unstable(n, munew, &na1, &nc1);
+    if (nc0 != nc1 && na1 - na0 == nc1 - nc0 && hb != NULL) {
+      /* the critical pair: the Im > 0 eigenvalue of least |Re| at each end */
+      double complex la = 0, lb = 0;
+      double ba = HUGE_VAL, bb = HUGE_VAL;
+      for (int i = 0; i < n; i++) {
+        if (cimag(w->muprev[i]) > 0 && fabs(creal(w->muprev[i])) < ba)
+          ba = fabs(creal(w->muprev[i])), la = w->muprev[i];
+        if (cimag(munew[i]) > 0 && fabs(creal(munew[i])) < bb)
+          bb = fabs(creal(munew[i])), lb = munew[i];
+      }
+      double t = 0.5;
+      if ((creal(la) > 0) != (creal(lb) > 0) && creal(la) != creal(lb))
+        t = creal(la) / (creal(la) - creal(lb));
+      special *z = &sp[nsp];
+      for (int i = 0; i < N; i++) z->x[i] = w->yprev[i] + t * (w->y[i] - w->yprev[i]);
+      double omg = (1 - t) * cimag(la) + t * cimag(lb);
+      wg_err_clear(&e2);
+      wg_status sh = wg_hopf_locate(s, ip, z->x, z->x[n], omg, hb, &e2);
+      double lo = fmin(w->yprev[n], w->y[n]), hi = fmax(w->yprev[n], w->y[n]),
+             sl = 0.5 * (hi - lo) + 1e-12 * (1 + fabs(hi));
+      if (sh == WG_OK && hb->p >= lo - sl && hb->p <= hi + sl) {
+        memcpy(z->x, hb->x, (size_t)n * sizeof *z->x);
+        z->x[n] = hb->p;
+        t = (hi > lo) ? (hb->p - w->yprev[n]) / (w->y[n] - w->yprev[n]) : t;
+      }
+      z->p = z->x[n];
+      z->frac = t;
+      z->ds = t * dsused;
+      z->tp = (1 - t) * w->tprev[n] + t * w->tau[n];
+      z->stable = -1;
+      z->lb = WG_LB_HB;
+      /* eigenvalues at the Hopf point */
+      if (wg_system_set_param(s, ip, z->p, &e2) == WG_OK && jac_at(s, z->x, w->J, &e2) == WG_OK &&
+          eig_sorted(&w->eig, w->J, z->mu, &e2) == WG_OK)
+        nsp++;
+    }
+    /* UZ */
+    for (int u = 0; u < nuz && nsp < maxsp; u++) {
+      double pu = o->uz[u], pa = w->yprev[n], pz = w->y[n];
+      if (!((pa < pu && pu <= pz) || (pz <= pu && pu < pa))) continue;
+      special *z = &sp[nsp];
+      double t = (pu - pa) / (pz - pa);
+      for (int i = 0; i < N; i++) z->x[i] = w->yprev[i] + t * (w->y[i] - w->yprev[i]);
+      int itu;
+      if (wg_system_set_param(s, ip, pu, &e2) != WG_OK ||
+          wg_equilibrium(s, z->x, 50, 1e-12, &itu, &e2) != WG_OK ||
+          jac_at(s, z->x, w->J, &e2) != WG_OK || eig_sorted(&w->eig, w->J, z->mu, &e2) != WG_OK)
+        continue;
+      z->x[n] = pu;
+      z->p = pu, z->frac = t, z->ds = t * dsused;
+      z->tp = (1 - t) * w->tprev[n] + t * w->tau[n];
+      z->stable = all_stable(n, z->mu);
+      z->lb = WG_LB_UZ;
+      nsp++;
+    }
+    /* back to the new point */
+    wg_system_set_param(s, ip, w->y[n], &e2);
+  }
+  qsort(sp, (size_t)nsp, sizeof *sp, cmp_special);
+  for (int k = 0; k < nsp; k++)
+    if (wg_branch_push(b, sp[k].p, 0.0, sp[k].x, NULL, NULL, sp[k].mu, NAN, sp[k].stable, 0,
+                       sp[k].ds, sp[k].tp, sp[k].lb, err) < 0)
+      return WG_ENOMEM;
+  return WG_OK;
+}
+
+static wg_status eq_push(void *ctx, wg_branch *b, wg_label lab, wg_err *err) {
+  eqprob *q = ctx;
+  eqw *w = &q->w;
+  int n = w->n;
+  if (wg_branch_push(b, w->y[n], 0.0, w->y, NULL, NULL, w->mu, NAN, all_stable(n, w->mu),
+                     q->iters, q->dsused, w->tau[n], lab, err) < 0)
+    return WG_ENOMEM;
+  return WG_OK;
+}
+
+static void eq_advance(void *ctx) { (void)ctx; /* the trial is y already (eq_events) */ }
+
 wg_status wg_cont_equilibria(wg_system *s, const double *x0, const wg_cont_opts *o,
                              wg_branch **out, wg_err *err) {
   if (out) *out = NULL;
@@ -726,14 +940,18 @@ wg_status wg_cont_equilibria(wg_system *s, const double *x0, const wg_cont_opts 
       return wg_err_set(err, WG_EARG, "equilibria: the start x0[%d] = %g is not finite", i + 1,
                         x0[i]);
 
-  eqw w;
-  wg_status st = eqw_init(&w, n, err);
+  eqprob q;
+  memset(&q, 0, sizeof q);
+  q.s = s, q.o = o, q.ip = ip;
+  eqw *wp = &q.w;
+  wg_status st = eqw_init(wp, n, err);
   if (st != WG_OK) return st;
   int nuz = o->nuz > 0 ? o->nuz : 0, maxsp = 4 + nuz;
-  special *sp = calloc((size_t)maxsp, sizeof *sp);
+  q.nuz = nuz, q.maxsp = maxsp;
+  special *sp = q.sp = calloc((size_t)maxsp, sizeof *sp);
   double *spx = malloc((size_t)maxsp * (size_t)N * sizeof *spx);
   double complex *spmu = malloc((size_t)maxsp * (size_t)n * sizeof *spmu);
-  wg_hopf *hb = n >= 2 ? wg_hopf_new(n, err) : NULL;
+  wg_hopf *hb = q.hb = n >= 2 ? wg_hopf_new(n, err) : NULL;
   wg_branch *b = wg_branch_new(WG_BRANCH_EQ, n, pn, err);
   if (!sp || !spx || !spmu || (n >= 2 && !hb) || !b) {
     st = (err && err->status != WG_OK) ? err->status : WG_ENOMEM;
@@ -747,233 +965,34 @@ wg_status wg_cont_equilibria(wg_system *s, const double *x0, const wg_cont_opts 
 
   /* the first point */
   int it0 = 0;
-  memcpy(w.y, x0, (size_t)n * sizeof *w.y);
-  w.y[n] = p0;
-  if ((st = wg_equilibrium(s, w.y, 50, fmin(o->newton_tol, 1e-10), &it0, err)) != WG_OK) {
+  memcpy(wp->y, x0, (size_t)n * sizeof *wp->y);
+  wp->y[n] = p0;
+  if ((st = wg_equilibrium(s, wp->y, 50, fmin(o->newton_tol, 1e-10), &it0, err)) != WG_OK) {
     snprintf(why, sizeof why, "%s", err ? err->msg : "");
     st = wg_err_set(err, st, "equilibria: the start at %s = %.10g: %s", pn, p0, why);
     goto cleanup;
   }
-  memset(w.tprev, 0, (size_t)N * sizeof *w.tprev);
-  w.tprev[n] = (double)o->dir;
-  if ((st = tangent(s, ip, &w, w.y, w.tprev, w.tau, err)) != WG_OK) goto cleanup;
-  if ((st = eig_sorted(&w.eig, w.J, w.mu, err)) != WG_OK) goto cleanup;
+  memset(wp->tprev, 0, (size_t)N * sizeof *wp->tprev);
+  wp->tprev[n] = (double)o->dir;
+  if ((st = tangent(s, ip, wp, wp->y, wp->tprev, wp->tau, err)) != WG_OK) goto cleanup;
+  if ((st = eig_sorted(&wp->eig, wp->J, wp->mu, err)) != WG_OK) goto cleanup;
   b->newton_iterations += it0;
-  if (wg_branch_push(b, p0, 0.0, w.y, NULL, NULL, w.mu, NAN, all_stable(n, w.mu), it0, 0.0,
-                     w.tau[n], WG_LB_EP, err) < 0) {
+  if (wg_branch_push(b, p0, 0.0, wp->y, NULL, NULL, wp->mu, NAN, all_stable(n, wp->mu), it0, 0.0,
+                     wp->tau[n], WG_LB_EP, err) < 0) {
     st = WG_ENOMEM;
     goto cleanup;
   }
 
-  double ds = fmin(o->ds, o->dsmax);
-  int done = 0;
-  b->status = WG_OK;
-  b->reason[0] = '\0';
-  while (!done) {
-    if (b->steps >= o->max_steps) {
-      b->status = WG_OK;
-      snprintf(b->reason, sizeof b->reason, "max_steps = %ld reached at %s = %.10g",
-               o->max_steps, pn, w.y[n]);
-      break;
-    }
-    if (wg_interrupted()) {
-      b->status = WG_EINTR;
-      snprintf(b->reason, sizeof b->reason, "interrupted at %s = %.10g", pn, w.y[n]);
-      break;
-    }
-    /* save the current point as 'previous' */
-    memcpy(w.yprev, w.y, (size_t)N * sizeof *w.y);
-    memcpy(w.tprev, w.tau, (size_t)N * sizeof *w.tau);
-    memcpy(w.muprev, w.mu, (size_t)n * sizeof *w.mu);
-    /* predictor and corrector */
-    int iters = 0;
-    double th = 0.0, cval;
-    if (o->natural) {
-      double tp = w.tprev[n];
-      if (fabs(tp) < 1e-12) {
-        b->status = WG_ENOCONV;
-        snprintf(b->reason, sizeof b->reason,
-                 "natural-parameter continuation stopped at a fold near %s = %.10g", pn, w.y[n]);
-        break;
-      }
-      memset(w.bw, 0, (size_t)N * sizeof *w.bw);
-      w.bw[n] = 1.0;
-      double sg = tp > 0 ? 1.0 : -1.0;
-      cval = w.yprev[n] + sg * ds;
-      for (int i = 0; i < N; i++) w.ytry[i] = w.yprev[i] + (ds / fabs(tp)) * w.tprev[i];
-    } else {
-      memcpy(w.bw, w.tprev, (size_t)N * sizeof *w.bw);
-      cval = dot(N, w.tprev, w.yprev) + ds;
-      for (int i = 0; i < N; i++) w.ytry[i] = w.yprev[i] + ds * w.tprev[i];
-    }
-    wg_err_clear(&e2);
-    st = correct(s, ip, &w, w.ytry, w.bw, cval, o->max_newton, o->newton_tol, &iters, &th, &e2);
-    b->newton_iterations += iters;
-    if (st == WG_OK) st = tangent(s, ip, &w, w.ytry, w.tprev, w.tnew, &e2);
-    if (st != WG_OK) {
-      b->rejected++;
-      if (st == WG_EINTR || st == WG_ECALLBACK) {
-        b->status = st;
-        snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
-        break;
-      }
-      ds *= 0.5;
-      if (ds < o->dsmin) {
-        b->status = WG_ENOCONV;
-        snprintf(b->reason, sizeof b->reason,
-                 "the corrector failed at the minimum step (ds = %.3g < dsmin = %.3g) from "
-                 "%s = %.10g: %.160s", ds, o->dsmin, pn, w.yprev[n], e2.msg);
-        break;
-      }
-      /* restore the system at the previous point */
-      wg_system_set_param(s, ip, w.yprev[n], &e2);
-      continue;
-    }
-    b->steps++;
-    double dsused = o->natural ? dot(N, w.tprev, w.ytry) - dot(N, w.tprev, w.yprev) : ds;
-    /* the bounds: recompute the point at the bound */
-    int atbound = 0;
-    double pnew = w.ytry[n];
-    if (pnew > o->pmax || pnew < o->pmin) {
-      double pb_ = pnew > o->pmax ? o->pmax : o->pmin;
-      double t = (pb_ - w.yprev[n]) / (pnew - w.yprev[n]);
-      for (int i = 0; i < N; i++) w.yp[i] = w.yprev[i] + t * (w.ytry[i] - w.yprev[i]);
-      w.yp[n] = pb_;
-      memset(w.bw, 0, (size_t)N * sizeof *w.bw);
-      w.bw[n] = 1.0;
-      int itb;
-      double thb;
-      st = correct(s, ip, &w, w.yp, w.bw, pb_, o->max_newton + 4, o->newton_tol, &itb, &thb, &e2);
-      if (st == WG_OK) st = tangent(s, ip, &w, w.yp, w.tprev, w.tnew, &e2);
-      if (st != WG_OK) {
-        b->status = st;
-        snprintf(b->reason, sizeof b->reason, "could not compute the end point at %s = %.10g: "
-                 "%.160s", pn, pb_, e2.msg);
-        break;
-      }
-      memcpy(w.ytry, w.yp, (size_t)N * sizeof *w.yp);
-      iters = itb;
-      dsused = dot(N, w.tprev, w.ytry) - dot(N, w.tprev, w.yprev);
-      atbound = 1;
-    }
-    /* the new point: eigenvalues (w.J is at ytry after tangent()) */
-    if ((st = eig_sorted(&w.eig, w.J, w.mu, &e2)) != WG_OK) {
-      b->status = st;
-      snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
-      break;
-    }
-    memcpy(w.y, w.ytry, (size_t)N * sizeof *w.y);
-    memcpy(w.tau, w.tnew, (size_t)N * sizeof *w.tau);
-    double complex *munew = w.mu;
-    int nsp = 0;
-    /* special points between yprev and y */
-    if (o->detect) {
-      /* LP */
-      if ((w.tprev[n] > 0) != (w.tau[n] > 0) && w.tprev[n] != 0.0 && !o->natural) {
-        special *q = &sp[nsp];
-        double sig;
-        double tsave[1];
-        tsave[0] = w.tau[n];
-        /* locate_lp uses w.tnew and w.J, w.M as scratch: keep y's data (already copied) */
-        wg_err_clear(&e2);
-        wg_status sl = locate_lp(s, ip, &w, o, dsused, w.tprev[n], tsave[0], q->x, &sig, &e2);
-        if (sl == WG_OK && isfinite(sig)) {
-          q->frac = sig / dsused;
-          q->p = q->x[n], q->ds = sig, q->tp = 0.0, q->stable = -1, q->lb = WG_LB_LP;
-          /* eigenvalues at the LP: w.J is at the LP after the last tangent() */
-          if (eig_sorted(&w.eig, w.J, q->mu, &e2) == WG_OK) nsp++;
-        }
-        /* w.mu holds y's eigenvalues (eig_sorted wrote q->mu, not w.mu) */
-      }
-      /* HB */
-      int na0, nc0, na1, nc1;
-      count_unstable(n, w.muprev, &na0, &nc0);
-      count_unstable(n, munew, &na1, &nc1);
-      if (nc0 != nc1 && na1 - na0 == nc1 - nc0 && hb != NULL) {
-        /* the critical pair: the Im > 0 eigenvalue of least |Re| at each end */
-        double complex la = 0, lb = 0;
-        double ba = HUGE_VAL, bb = HUGE_VAL;
-        for (int i = 0; i < n; i++) {
-          if (cimag(w.muprev[i]) > 0 && fabs(creal(w.muprev[i])) < ba)
-            ba = fabs(creal(w.muprev[i])), la = w.muprev[i];
-          if (cimag(munew[i]) > 0 && fabs(creal(munew[i])) < bb)
-            bb = fabs(creal(munew[i])), lb = munew[i];
-        }
-        double t = 0.5;
-        if ((creal(la) > 0) != (creal(lb) > 0) && creal(la) != creal(lb))
-          t = creal(la) / (creal(la) - creal(lb));
-        special *q = &sp[nsp];
-        for (int i = 0; i < N; i++) q->x[i] = w.yprev[i] + t * (w.y[i] - w.yprev[i]);
-        double omg = (1 - t) * cimag(la) + t * cimag(lb);
-        wg_err_clear(&e2);
-        wg_status sh = wg_hopf_locate(s, ip, q->x, q->x[n], omg, hb, &e2);
-        double lo = fmin(w.yprev[n], w.y[n]), hi = fmax(w.yprev[n], w.y[n]),
-               sl = 0.5 * (hi - lo) + 1e-12 * (1 + fabs(hi));
-        if (sh == WG_OK && hb->p >= lo - sl && hb->p <= hi + sl) {
-          memcpy(q->x, hb->x, (size_t)n * sizeof *q->x);
-          q->x[n] = hb->p;
-          t = (hi > lo) ? (hb->p - w.yprev[n]) / (w.y[n] - w.yprev[n]) : t;
-        }
-        q->p = q->x[n];
-        q->frac = t;
-        q->ds = t * dsused;
-        q->tp = (1 - t) * w.tprev[n] + t * w.tau[n];
-        q->stable = -1;
-        q->lb = WG_LB_HB;
-        /* eigenvalues at the Hopf point */
-        if (wg_system_set_param(s, ip, q->p, &e2) == WG_OK && jac_at(s, q->x, w.J, &e2) == WG_OK &&
-            eig_sorted(&w.eig, w.J, q->mu, &e2) == WG_OK)
-          nsp++;
-      }
-      /* UZ */
-      for (int u = 0; u < nuz && nsp < maxsp; u++) {
-        double pu = o->uz[u], pa = w.yprev[n], pz = w.y[n];
-        if (!((pa < pu && pu <= pz) || (pz <= pu && pu < pa))) continue;
-        special *q = &sp[nsp];
-        double t = (pu - pa) / (pz - pa);
-        for (int i = 0; i < N; i++) q->x[i] = w.yprev[i] + t * (w.y[i] - w.yprev[i]);
-        int itu;
-        if (wg_system_set_param(s, ip, pu, &e2) != WG_OK ||
-            wg_equilibrium(s, q->x, 50, 1e-12, &itu, &e2) != WG_OK ||
-            jac_at(s, q->x, w.J, &e2) != WG_OK || eig_sorted(&w.eig, w.J, q->mu, &e2) != WG_OK)
-          continue;
-        q->x[n] = pu;
-        q->p = pu, q->frac = t, q->ds = t * dsused;
-        q->tp = (1 - t) * w.tprev[n] + t * w.tau[n];
-        q->stable = all_stable(n, q->mu);
-        q->lb = WG_LB_UZ;
-        nsp++;
-      }
-      /* back to the new point */
-      wg_system_set_param(s, ip, w.y[n], &e2);
-    }
-    qsort(sp, (size_t)nsp, sizeof *sp, cmp_special);
-    for (int k = 0; k < nsp; k++)
-      if (wg_branch_push(b, sp[k].p, 0.0, sp[k].x, NULL, NULL, sp[k].mu, NAN, sp[k].stable,
-                         0, sp[k].ds, sp[k].tp, sp[k].lb, err) < 0) {
-        st = WG_ENOMEM;
-        goto cleanup;
-      }
-    if (wg_branch_push(b, w.y[n], 0.0, w.y, NULL, NULL, w.mu, NAN, all_stable(n, w.mu), iters,
-                       dsused, w.tau[n], atbound ? WG_LB_EP : WG_LB_NONE, err) < 0) {
-      st = WG_ENOMEM;
-      goto cleanup;
-    }
-    if (o->progress) o->progress(o->progress_ud, b->steps, w.y[n], 0.0);
-    if (atbound) {
-      b->status = WG_OK;
-      snprintf(b->reason, sizeof b->reason, "reached %s = %.10g (%s)", pn, w.y[n],
-               w.y[n] >= o->pmax ? "pmax" : "pmin");
-      done = 1;
-      break;
-    }
-    /* step control */
-    double fac = th > 0 ? sqrt(o->kappa / th) : o->fac_max;
-    fac = fmin(o->fac_max, fmax(o->fac_min, fac));
-    ds = fmin(o->dsmax, ds * fac);
-  }
-  /* the last point is an end point */
-  if (b->n > 0 && b->label[b->n - 1] == WG_LB_NONE) b->label[b->n - 1] = WG_LB_EP;
+  /* the branch, by the iterator */
+  wg_cont_problem pb = {.ctx = &q, .begin = eq_begin, .correct = eq_correct,
+                        .reject = eq_reject, .param = eq_param, .period = eq_period,
+                        .bound = eq_bound, .events = eq_events, .push = eq_push,
+                        .advance = eq_advance, .label_last_ep = 1};
+  wg_cont_par par;
+  wg_cont_par_from_opts(o, &par);
+  st = wg_cont_iterate(&pb, &par, b, err);
+  b->newton_iterations += q.newton;
+  if (st != WG_OK) goto cleanup;
   /* leave the system at the last converged point */
   wg_system_set_param(s, ip, b->p[b->n - 1], &e2);
   b->rhs_evals = s->nfev - nfev0;
@@ -989,7 +1008,7 @@ cleanup:
   free(sp);
   free(spx);
   free(spmu);
-  eqw_free(&w);
+  eqw_free(wp);
   return st;
 }
 

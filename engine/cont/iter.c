@@ -1,0 +1,138 @@
+/* The continuation iterator (iter.h): the one loop of engine/cont.
+ *
+ * One step from the current point y_k (in the branch already):
+ *   1. stop if max_steps steps were taken, or on an interrupt request (wg_interrupted);
+ *   2. begin: the problem sets up the step's rows from y_k;
+ *   3. correct at arclength ds; a rejected trial halves ds and retries from y_k, and the
+ *      branch ends (WG_ENOCONV) once ds < dsmin; a fatal corrector status ends it at once;
+ *   4. a trial with p outside [pmin, pmax] is moved onto the bound by the problem and labelled
+ *      EP (the last point);
+ *   5. events: the special points between y_k and the trial are inserted (located by the
+ *      problem's corrector), then the trial is appended; progress is called;
+ *   6. the problem's own end (stop), the bound, or
+ *   7. step control (Dimitriadis 2008, Eqs. 18-19) on the corrector's contraction rate kappa:
+ *        ds <- clip(ds clip(sqrt(kappa_t / kappa), fac_min, fac_max), dsmin, dsmax)
+ *      and the trial becomes the current point.
+ */
+#include <math.h>
+#include <stdio.h>
+
+#include "iter.h"
+
+void wg_cont_par_from_opts(const wg_cont_opts *o, wg_cont_par *par) {
+  par->pmin = o->pmin, par->pmax = o->pmax;
+  par->ds = o->ds, par->dsmin = o->dsmin, par->dsmax = o->dsmax;
+  par->max_steps = o->max_steps;
+  par->kappa = o->kappa, par->fac_min = o->fac_min, par->fac_max = o->fac_max;
+  par->progress = o->progress, par->progress_ud = o->progress_ud;
+}
+
+double wg_cont_next_ds(const wg_cont_par *par, double ds, double kappa) {
+  double fac = kappa > 0 ? sqrt(par->kappa / kappa) : par->fac_max;
+  fac = fmin(fmax(fac, par->fac_min), par->fac_max);
+  return fmin(fmax(ds * fac, par->dsmin), par->dsmax);
+}
+
+wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_branch *b,
+                          wg_err *err) {
+  void *c = pb->ctx;
+  const char *pn = b->param;
+  double ds = fmin(par->ds, par->dsmax);
+  long step = 0;
+  wg_status ret = WG_OK;
+  wg_err e2;
+  wg_err_clear(&e2);
+  b->status = WG_OK;
+  b->reason[0] = '\0';
+  for (;;) {
+    if (step >= par->max_steps) {
+      snprintf(b->reason, sizeof b->reason, "max_steps = %ld reached at %s = %.10g",
+               par->max_steps, pn, pb->param(c, 0));
+      break;
+    }
+    if (wg_interrupted()) {
+      b->status = WG_EINTR;
+      snprintf(b->reason, sizeof b->reason, "interrupted after %ld steps at %s = %.10g", step,
+               pn, pb->param(c, 0));
+      break;
+    }
+    if (pb->begin) pb->begin(c);
+    /* predictor and corrector, halving the step on failure */
+    double kappa = 0;
+    int fatal = 0;
+    wg_status st;
+    for (;;) {
+      wg_err_clear(&e2);
+      fatal = 0;
+      st = pb->correct(c, ds, &kappa, &fatal, &e2);
+      if (st == WG_OK || fatal) break;
+      b->rejected++;
+      ds *= 0.5;
+      if (ds < par->dsmin) break;
+      if (pb->reject) pb->reject(c);
+    }
+    if (st != WG_OK) {
+      if (pb->reject) pb->reject(c);
+      b->status = fatal ? st : WG_ENOCONV;
+      if (st == WG_EINTR)
+        snprintf(b->reason, sizeof b->reason, "interrupted after %ld steps at %s = %.10g", step,
+                 pn, pb->param(c, 0));
+      else if (fatal)
+        snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
+      else
+        snprintf(b->reason, sizeof b->reason,
+                 "the corrector failed at the minimum step (ds = %.3g < dsmin = %.3g) from "
+                 "%s = %.10g, T = %.10g after %ld steps: %.100s", ds, par->dsmin, pn,
+                 pb->param(c, 0), pb->period(c, 0), step, e2.msg);
+      break;
+    }
+    step++;
+    b->steps++;
+    /* the end of the parameter range: the trial on the bound */
+    double pq = pb->param(c, 1);
+    int ep = 0;
+    if (pq < par->pmin || pq > par->pmax) {
+      double bound = pq < par->pmin ? par->pmin : par->pmax;
+      if ((st = pb->bound(c, bound, &e2)) != WG_OK) {
+        b->status = st;
+        if (st == WG_EINTR)
+          snprintf(b->reason, sizeof b->reason, "interrupted at %s = %.10g", pn,
+                   pb->param(c, 0));
+        else
+          snprintf(b->reason, sizeof b->reason,
+                   "could not compute the end point at %s = %.10g: %.160s", pn, bound, e2.msg);
+        break;
+      }
+      ep = 1;
+    }
+    /* special points between the current point and the trial, then the trial */
+    wg_label lab = WG_LB_NONE;
+    st = pb->events(c, b, &lab, &e2);
+    if (st == WG_OK) st = pb->push(c, b, ep ? WG_LB_EP : lab, &e2);
+    if (st != WG_OK) {
+      b->status = st;
+      if (st == WG_EINTR)
+        snprintf(b->reason, sizeof b->reason, "interrupted at %s = %.10g", pn, pb->param(c, 0));
+      else
+        snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
+      if (st == WG_ENOMEM) {
+        if (err) *err = e2;
+        ret = WG_ENOMEM;
+      }
+      break;
+    }
+    if (par->progress) par->progress(par->progress_ud, step, pb->param(c, 1), pb->period(c, 1));
+    if (!ep && pb->stop && pb->stop(c, b, b->reason, sizeof b->reason)) break;
+    if (ep) {
+      snprintf(b->reason, sizeof b->reason,
+               "p left [%g, %g]: reached %s = %.10g (%s) after %ld steps", par->pmin, par->pmax,
+               pn, pb->param(c, 1), pq > par->pmax ? "pmax" : "pmin", step);
+      break;
+    }
+    ds = wg_cont_next_ds(par, ds, kappa);
+    pb->advance(c);
+  }
+  if (pb->label_last_ep && b->n > 0 && b->label[b->n - 1] == WG_LB_NONE)
+    b->label[b->n - 1] = WG_LB_EP;
+  return ret;
+}
