@@ -109,6 +109,7 @@
 #include <string.h>
 
 #include "wagner/cont.h"
+#include "iter.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -1588,147 +1589,140 @@ static wg_status specials(shoot *sh, wg_branch *b, step_ctx *c, int *ns_on_q, wg
   return WG_OK;
 }
 
-/* Follows the branch from sh->P (converged, with tangent), appending to b. */
-static void run(shoot *sh, wg_branch *b, wg_err *err) {
+/* The shooting problem run by the continuation iterator (iter.h): the current point sh->P, the
+ * trial sh->Q. */
+typedef struct shprob {
+  shoot *sh;
+  step_ctx c;
+  double amp_max;  /* the largest amplitude on the branch so far */
+} shprob;
+
+/* The step's rows from P: phase, weights, the arclength row (or p fixed). */
+static void sh_begin(void *ctx) {
+  shprob *q = ctx;
+  shoot *sh = q->sh;
   const wg_cont_opts *o = &sh->o;
   int n = sh->nx, N = sh->N;
-  step_ctx c = {.natural = o->natural, .bp_P = NAN};
-  double ds = o->ds, amp_max = sh->P.amp;
-  b->status = WG_OK;
-  long step;
+  pt *P = &sh->P;
+  shift_vec(sh, P);
+  set_phase(sh, P->u, sh->fx, P->xmax, P->xmin);
+  set_weights(sh, P->u, P->amp);
+  {
+    /* P's tangent solves P's old phase row; (f(x0), 0, 0) is in the kernel of the shooting
+     * Jacobian (a shift along the orbit), so adding the multiple of it that satisfies the
+     * new row keeps a tangent. Without this, a change of the phase row (another state
+     * fixed) leaves the new tangent's orientation to its f component, which the arclength
+     * row then reads as the direction of travel: the branch can turn back on itself at a
+     * regular point (seen on the freeplay branch near U* = 0.99). */
+    const double *fP = sh->fx; /* (f(x_0), ..., f(x_{m-1})) */
+    double pf = 0, ptz = 0;
+    for (int i = 0; i < n; i++) pf += sh->ph[i] * fP[i], ptz += sh->ph[i] * P->tz[i];
+    if (fabs(pf) > 0)
+      for (int i = 0; i < sh->nm; i++) P->tz[i] -= ptz / pf * fP[i];
+  }
+  if (q->c.natural) {
+    memset(sh->lr, 0, (size_t)N * sizeof(double));
+    sh->lr[N - 1] = 1.0;
+  } else {
+    double a = wnorm(sh, P->tz);
+    for (int i = 0; i < N; i++) P->tz[i] /= a;
+    for (int i = 0; i < N; i++) sh->lr[i] = sh->w[i] * sh->w[i] * P->tz[i];
+    if (o->detect) q->c.bp_P = det_norm(sh, P->J);
+  }
+}
+
+static wg_status sh_correct(void *ctx, double ds, double *kappa, int *fatal, wg_err *err) {
+  shprob *q = ctx;
+  shoot *sh = q->sh;
+  int N = sh->N;
+  pt *P = &sh->P, *Q = &sh->Q;
+  wg_status st = correct_at(sh, P, ds, Q, q->c.natural, err);
+  if (st == WG_OK && !q->c.natural) {
+    /* reject steps that turn the tangent by more than ~25 degrees */
+    double d = 0, qa = 0;
+    for (int i = 0; i < N; i++) {
+      d += sh->w[i] * P->tz[i] * sh->w[i] * Q->tz[i];
+      qa += sh->w[i] * Q->tz[i] * sh->w[i] * Q->tz[i];
+    }
+    if (d < 0.9 * sqrt(qa) && ds > 2 * sh->o.dsmin)
+      return wg_err_set(err, WG_ENOCONV, "the tangent turned by %.0f degrees",
+                        acos(fmax(-1.0, fmin(1.0, d / sqrt(qa)))) * 180 / M_PI);
+  }
+  if (st == WG_EINTR) *fatal = 1;
+  *kappa = Q->kappa;
+  return st;
+}
+
+static double sh_param(void *ctx, int trial) {
+  const shoot *sh = ((shprob *)ctx)->sh;
+  return trial ? sh->Q.u[sh->N - 1] : sh->P.u[sh->N - 1];
+}
+
+static double sh_period(void *ctx, int trial) {
+  const shoot *sh = ((shprob *)ctx)->sh;
+  return trial ? sh->Q.u[sh->iT] : sh->P.u[sh->iT];
+}
+
+/* The point on the bound by regula falsi on p - bound (kept off it if that fails). */
+static wg_status sh_bound(void *ctx, double bound, wg_err *err) {
+  shprob *q = ctx;
+  shoot *sh = q->sh;
+  int N = sh->N;
+  pt *P = &sh->P;
+  wg_status st = locate(sh, P, sh->Q.ds, P->u[N - 1] - bound, sh->Q.u[N - 1] - bound, T_EP,
+                        bound, q->c.natural, err);
+  if (st == WG_EINTR) return st;
+  if (st == WG_OK) pt_swap(&sh->Q, &sh->X);
+  return WG_OK;
+}
+
+static wg_status sh_events(void *ctx, wg_branch *b, wg_label *lab, wg_err *err) {
+  shprob *q = ctx;
+  int ns_on_q = 0;
+  wg_status st = specials(q->sh, b, &q->c, &ns_on_q, err);
+  *lab = ns_on_q ? WG_LB_NS : WG_LB_NONE;
+  return st;
+}
+
+static wg_status sh_push(void *ctx, wg_branch *b, wg_label lab, wg_err *err) {
+  shoot *sh = ((shprob *)ctx)->sh;
+  if (push_pt(sh, b, b->n, &sh->Q, lab, err) < 0) return err->status;
+  return WG_OK;
+}
+
+/* The cycle has shrunk onto an equilibrium: the branch ends at a Hopf point (going on would
+ * only trace the mirror image of the branch through zero amplitude). */
+static int sh_stop(void *ctx, wg_branch *b, char *reason, size_t len) {
+  shprob *q = ctx;
+  shoot *sh = q->sh;
+  const pt *Q = &sh->Q;
+  q->amp_max = fmax(q->amp_max, Q->amp);
+  if (!(Q->amp < 1e-6 * q->amp_max)) return 0;
+  b->label[b->n - 1] = WG_LB_EP;
+  snprintf(reason, len,
+           "the cycle shrank onto an equilibrium (a Hopf point) at p = %.10g: amplitude "
+           "%.3g, %.3g at most on the branch",
+           Q->u[sh->N - 1], Q->amp, q->amp_max);
+  return 1;
+}
+
+static void sh_advance(void *ctx) {
+  shoot *sh = ((shprob *)ctx)->sh;
+  pt_swap(&sh->P, &sh->Q);
+}
+
+/* Follows the branch from sh->P (converged, with tangent), appending to b. */
+static void run(shoot *sh, wg_branch *b, wg_err *err) {
+  shprob q = {.sh = sh, .c = {.natural = sh->o.natural, .bp_P = NAN}, .amp_max = sh->P.amp};
+  wg_cont_problem pb = {.ctx = &q, .begin = sh_begin, .correct = sh_correct,
+                        .param = sh_param, .period = sh_period, .bound = sh_bound,
+                        .events = sh_events, .push = sh_push, .stop = sh_stop,
+                        .advance = sh_advance, .label_last_ep = 0};
+  wg_cont_par par;
+  wg_cont_par_from_opts(&sh->o, &par);
   wg_err e2;
   wg_err_clear(&e2);
-  for (step = 0; step < o->max_steps; step++) {
-    if (wg_interrupted()) {
-      b->status = WG_EINTR;
-      snprintf(b->reason, sizeof b->reason, "interrupted after %ld steps at p = %.10g", step,
-               sh->P.u[N - 1]);
-      break;
-    }
-    pt *P = &sh->P, *Q = &sh->Q;
-    /* the step's rows */
-    shift_vec(sh, P);
-    set_phase(sh, P->u, sh->fx, P->xmax, P->xmin);
-    set_weights(sh, P->u, P->amp);
-    {
-      /* P's tangent solves P's old phase row; (f(x0), 0, 0) is in the kernel of the shooting
-       * Jacobian (a shift along the orbit), so adding the multiple of it that satisfies the
-       * new row keeps a tangent. Without this, a change of the phase row (another state
-       * fixed) leaves the new tangent's orientation to its f component, which the arclength
-       * row then reads as the direction of travel: the branch can turn back on itself at a
-       * regular point (seen on the freeplay branch near U* = 0.99). */
-      const double *fP = sh->fx; /* (f(x_0), ..., f(x_{m-1})) */
-      double pf = 0, pt = 0;
-      for (int i = 0; i < n; i++) pf += sh->ph[i] * fP[i], pt += sh->ph[i] * P->tz[i];
-      if (fabs(pf) > 0)
-        for (int i = 0; i < sh->nm; i++) P->tz[i] -= pt / pf * fP[i];
-    }
-    if (c.natural) {
-      memset(sh->lr, 0, (size_t)N * sizeof(double));
-      sh->lr[N - 1] = 1.0;
-    } else {
-      double a = wnorm(sh, P->tz);
-      for (int i = 0; i < N; i++) P->tz[i] /= a;
-      for (int i = 0; i < N; i++) sh->lr[i] = sh->w[i] * sh->w[i] * P->tz[i];
-      if (o->detect) c.bp_P = det_norm(sh, P->J);
-    }
-    wg_status st;
-    for (;;) {
-      st = correct_at(sh, P, ds, Q, c.natural, &e2);
-      if (st == WG_OK && !c.natural) {
-        /* reject steps that turn the tangent by more than ~25 degrees */
-        double d = 0, qa = 0;
-        for (int i = 0; i < N; i++) {
-          d += sh->w[i] * P->tz[i] * sh->w[i] * Q->tz[i];
-          qa += sh->w[i] * Q->tz[i] * sh->w[i] * Q->tz[i];
-        }
-        if (d < 0.9 * sqrt(qa) && ds > 2 * o->dsmin) {
-          st = WG_ENOCONV;
-          snprintf(e2.msg, sizeof e2.msg, "the tangent turned by %.0f degrees",
-                   acos(fmax(-1.0, fmin(1.0, d / sqrt(qa)))) * 180 / M_PI);
-        }
-      }
-      if (st == WG_EINTR) break;
-      if (st == WG_OK) break;
-      b->rejected++;
-      ds *= 0.5;
-      if (ds < o->dsmin) break;
-    }
-    if (st == WG_EINTR) {
-      b->status = WG_EINTR;
-      snprintf(b->reason, sizeof b->reason, "interrupted after %ld steps at p = %.10g", step,
-               P->u[N - 1]);
-      break;
-    }
-    if (st != WG_OK) {
-      b->status = WG_ENOCONV;
-      snprintf(b->reason, sizeof b->reason,
-               "step below dsmin = %g at p = %.10g, T = %.10g after %ld steps (%.160s)", o->dsmin,
-               P->u[N - 1], P->u[sh->iT], step, e2.msg);
-      break;
-    }
-    b->steps++;
-    /* the end of the parameter range: locate the point on the bound */
-    double pq = Q->u[N - 1];
-    int ep = 0;
-    if (pq < o->pmin || pq > o->pmax) {
-      double bound = pq < o->pmin ? o->pmin : o->pmax;
-      st = locate(sh, P, Q->ds, P->u[N - 1] - bound, pq - bound, T_EP, bound, c.natural, &e2);
-      if (st == WG_EINTR) {
-        b->status = WG_EINTR;
-        snprintf(b->reason, sizeof b->reason, "interrupted at p = %.10g", P->u[N - 1]);
-        break;
-      }
-      if (st == WG_OK) pt_swap(&sh->Q, &sh->X);
-      Q = &sh->Q;
-      ep = 1;
-    }
-    int ns_on_q = 0;
-    st = specials(sh, b, &c, &ns_on_q, &e2);
-    if (st == WG_EINTR) {
-      b->status = WG_EINTR;
-      snprintf(b->reason, sizeof b->reason, "interrupted at p = %.10g", P->u[N - 1]);
-      break;
-    }
-    if (st != WG_OK) {
-      b->status = st;
-      snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
-      break;
-    }
-    wg_label lab = ep ? WG_LB_EP : (ns_on_q ? WG_LB_NS : WG_LB_NONE);
-    if (push_pt(sh, b, b->n, Q, lab, &e2) < 0) {
-      b->status = e2.status;
-      snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
-      break;
-    }
-    if (o->progress) o->progress(o->progress_ud, step + 1, Q->u[N - 1], Q->u[sh->iT]);
-    amp_max = fmax(amp_max, Q->amp);
-    if (!ep && Q->amp < 1e-6 * amp_max) {
-      /* the cycle has shrunk onto an equilibrium: the branch ends at a Hopf point (going on
-       * would only trace the mirror image of the branch through zero amplitude) */
-      b->label[b->n - 1] = WG_LB_EP;
-      snprintf(b->reason, sizeof b->reason,
-               "the cycle shrank onto an equilibrium (a Hopf point) at p = %.10g: amplitude "
-               "%.3g, %.3g at most on the branch",
-               Q->u[N - 1], Q->amp, amp_max);
-      step++;
-      break;
-    }
-    if (ep) {
-      snprintf(b->reason, sizeof b->reason, "p left [%g, %g] at p = %.10g after %ld steps",
-               o->pmin, o->pmax, Q->u[N - 1], step + 1);
-      step++;
-      break;
-    }
-    /* step control, Eqs. 18-19 */
-    double fac = Q->kappa > 0 ? sqrt(o->kappa / Q->kappa) : o->fac_max;
-    fac = fmin(fmax(fac, o->fac_min), o->fac_max);
-    ds = fmin(fmax(ds * fac, o->dsmin), o->dsmax);
-    pt_swap(&sh->P, &sh->Q);
-  }
-  if (step >= o->max_steps && b->status == WG_OK && b->reason[0] == '\0')
-    snprintf(b->reason, sizeof b->reason, "max_steps = %ld reached at p = %.10g", o->max_steps,
-             b->p[b->n - 1]);
+  (void)wg_cont_iterate(&pb, &par, b, &e2);
   /* the system is left at the last point's parameter */
   if (b->n > 0) set_p(sh, b->p[b->n - 1], &e2);
   (void)err;
