@@ -97,6 +97,7 @@
 
 #include "wagner/cont.h"
 #include "wagner/mat.h"
+#include "iter.h"
 
 void wg_inc_opts_default(wg_inc_opts *io) {
   if (!io) return;
@@ -421,6 +422,131 @@ static wg_label stability_label(const inc_ws *w) {
   return WG_LB_NONE; /* real positive: a fold (LP, marked from dlambda/ds) or a branch point */
 }
 
+/* The INC problem run by the continuation iterator (iter.h). One INC step is one linear solve
+ * that moves the orbit in place (no corrector iterations, nothing to reject: every failure
+ * ends the branch), with a constant step; a step that would pass a bound is redone as a
+ * natural step landing on it (also when it would stop short of the bound by rounding, 1e-9 of
+ * the step), and the branch ends there. */
+typedef struct incprob {
+  wg_system *s;
+  inc_ws *w;
+  const wg_inc_opts *io;
+  const wg_cont_opts *o;
+  int ip, natural, stable, prev_stable, last, up;
+  double r, T, lam, p, dl, prev_dl;
+  wg_err e; /* the error that ended the branch */
+} incprob;
+
+static wg_status inc_correct(void *ctx, double ds, double *kappa, int *fatal, wg_err *err) {
+  incprob *q = ctx;
+  inc_ws *wp = q->w;
+  const wg_cont_opts *o = q->o;
+  wg_system *s = q->s;
+  int nx = s->nx, ip = q->ip;
+  double r = q->r, lam = q->lam, T = q->T;
+  wg_status fail;
+  *kappa = 0, *fatal = 1;
+  int last = 0;
+  double dl, dT;
+  wg_err_clear(&q->e);
+  if (q->natural) {
+    dl = o->dir * ds;
+    if ((fail = solve(wp, 1, dl, 0.0, T, &q->e)) != WG_OK) goto fail;
+  } else {
+    if ((fail = solve(wp, 0, 0.0, ds, T, &q->e)) != WG_OK) goto fail;
+    dl = wp->rhs[nx + 1];
+  }
+  double pn = r * (lam + dl), slack = 1e-9 * r * fabs(dl);
+  if (pn > o->pmax - slack || pn < o->pmin + slack) {
+    int up = pn > o->pmax - slack;
+    double pb = up ? o->pmax : o->pmin;
+    dl = pb / r - lam;
+    if ((fail = solve(wp, 1, dl, 0.0, T, &q->e)) != WG_OK) goto fail;
+    last = 1, q->up = up;
+    pn = pb;
+  }
+  dT = wp->rhs[nx];
+  double stepnorm = dl * dl;
+  for (int i = 0; i <= nx; i++) stepnorm += wp->rhs[i] * wp->rhs[i];
+  stepnorm = sqrt(stepnorm);
+  if (!q->natural && !last) {
+    /* Eq. 40 with the rescaling of Eq. 17 */
+    for (int i = 0; i <= nx; i++) wp->tan[i] = wp->rhs[i] / stepnorm;
+    wp->tan[nx + 1] = dl / stepnorm;
+  }
+  advance(wp, T, dT, dl);
+  T += dT;
+  lam += dl;
+  double p = last ? pn : r * lam;
+  if (last) lam = p / r;
+  q->T = T, q->lam = lam, q->p = p, q->dl = dl, q->last = last;
+  if (!(T > 0.0)) {
+    fail = wg_err_set(&q->e, WG_ERANGE, "INC: the period became %g at %s = %g", T,
+                      s->pname[ip], p);
+    goto fail;
+  }
+  if ((fail = wg_system_set_param(s, ip, p, &q->e)) != WG_OK) goto fail;
+  if ((fail = products(s, wp, ip, r, T, &q->e)) != WG_OK) goto fail;
+  return WG_OK;
+fail:
+  if (err) *err = q->e;
+  return fail;
+}
+
+static double inc_param(void *ctx, int trial) {
+  (void)trial; /* the orbit moves in place: the trial is the current point once computed */
+  return ((incprob *)ctx)->p;
+}
+
+static double inc_period(void *ctx, int trial) {
+  (void)trial;
+  return ((incprob *)ctx)->T;
+}
+
+static wg_status inc_bound(void *ctx, double bound, wg_err *err) {
+  (void)ctx; /* not reached: inc_correct lands on the bounds itself */
+  return wg_err_set(err, WG_ERANGE, "INC: the step passed the bound %g", bound);
+}
+
+static wg_status inc_events(void *ctx, wg_branch *b, wg_label *lab, wg_err *err) {
+  incprob *q = ctx;
+  (void)err;
+  *lab = WG_LB_NONE;
+  if (q->o->detect && !q->natural && q->prev_dl != 0.0 && q->dl * q->prev_dl < 0.0 && b->n > 1)
+    b->label[b->n - 1] = WG_LB_LP; /* the previous point is the extreme of p */
+  return WG_OK;
+}
+
+static wg_status inc_push(void *ctx, wg_branch *b, wg_label lab, wg_err *err) {
+  incprob *q = ctx;
+  const wg_cont_opts *o = q->o;
+  int nx = q->s->nx;
+  (void)lab;
+  wg_status st = push_point(b, q->w, q->s, q->io, q->p, q->T, q->natural ? q->dl : o->ds,
+                            q->natural ? o->dir : q->w->tan[nx + 1],
+                            q->last ? WG_LB_EP : WG_LB_NONE, &q->stable, &q->e);
+  if (st != WG_OK) {
+    if (err) *err = q->e;
+    return st;
+  }
+  if (o->detect && !q->last && q->stable >= 0 && q->prev_stable >= 0 &&
+      q->stable != q->prev_stable && b->label[b->n - 2] != WG_LB_LP)
+    b->label[b->n - 1] = stability_label(q->w);
+  if (q->stable >= 0) q->prev_stable = q->stable;
+  q->prev_dl = q->dl;
+  return WG_OK;
+}
+
+static int inc_stop(void *ctx, wg_branch *b, char *reason, size_t len) {
+  incprob *q = ctx;
+  (void)b;
+  if (!q->last) return 0;
+  snprintf(reason, len, "reached %s = %g", q->up ? "pmax" : "pmin", q->p);
+  return 1;
+}
+
+static void inc_advance(void *ctx) { (void)ctx; }
+
 wg_status wg_cont_inc_orbit(wg_system *s, int m, const double *X, double T0,
                             const wg_inc_opts *io_in, const wg_cont_opts *o_in, wg_branch **out,
                             wg_err *err) {
@@ -454,7 +580,6 @@ wg_status wg_cont_inc_orbit(wg_system *s, int m, const double *X, double T0,
   double r = io->r, T = T0;
   double lam = p / r;
   int natural = o->natural != 0, stable = -1, prev_stable = -1;
-  double prev_dl = 0.0;
   wg_err e;
   wg_err_clear(&e);
   wg_status fail = WG_OK;
@@ -483,66 +608,23 @@ wg_status wg_cont_inc_orbit(wg_system *s, int m, const double *X, double T0,
     goto done;
   }
 
-  for (long step = 1; step <= o->max_steps; step++) {
-    if (wg_interrupted()) {
-      fail = wg_err_set(&e, WG_EINTR, "INC: interrupted at %s = %g", s->pname[ip], p);
-      break;
+  {
+    incprob q = {.s = s, .w = &w, .io = io, .o = o, .ip = ip, .r = r, .T = T, .lam = lam,
+                 .p = p, .natural = natural, .stable = stable, .prev_stable = prev_stable,
+                 .prev_dl = 0.0};
+    wg_err_clear(&q.e);
+    wg_cont_problem pb = {.ctx = &q, .correct = inc_correct, .param = inc_param,
+                          .period = inc_period, .bound = inc_bound, .events = inc_events,
+                          .push = inc_push, .stop = inc_stop, .advance = inc_advance,
+                          .label_last_ep = 0};
+    wg_cont_par par;
+    wg_cont_par_from_opts(o, &par);
+    par.fixed_step = 1; /* INC: the constant step of Dimitriadis 2008, Sec. III */
+    if ((fail = wg_cont_iterate(&pb, &par, b, &e)) == WG_OK && b->status != WG_OK) {
+      fail = b->status;
+      if (q.e.status == b->status) e = q.e;
+      else wg_err_set(&e, b->status, "INC: %s", b->reason);
     }
-    int last = 0;
-    double dl, dT;
-    if (natural) {
-      dl = o->dir * o->ds;
-      if ((fail = solve(&w, 1, dl, 0.0, T, &e)) != WG_OK) break;
-    } else {
-      if ((fail = solve(&w, 0, 0.0, o->ds, T, &e)) != WG_OK) break;
-      dl = w.rhs[nx + 1];
-    }
-    /* a bound: the step is redone as a natural one landing on it (also when it would stop
-       short of the bound by rounding, 1e-9 of the step) */
-    double pn = r * (lam + dl), slack = 1e-9 * r * fabs(dl);
-    if (pn > o->pmax - slack || pn < o->pmin + slack) {
-      int up = pn > o->pmax - slack;
-      double pb = up ? o->pmax : o->pmin;
-      dl = pb / r - lam;
-      if ((fail = solve(&w, 1, dl, 0.0, T, &e)) != WG_OK) break;
-      last = 1;
-      snprintf(b->reason, sizeof b->reason, "reached %s = %g", up ? "pmax" : "pmin", pb);
-      pn = pb;
-    }
-    dT = w.rhs[nx];
-    double stepnorm = dl * dl;
-    for (int i = 0; i <= nx; i++) stepnorm += w.rhs[i] * w.rhs[i];
-    stepnorm = sqrt(stepnorm);
-    if (!natural && !last) {
-      /* Eq. 40 with the rescaling of Eq. 17 */
-      for (int i = 0; i <= nx; i++) w.tan[i] = w.rhs[i] / stepnorm;
-      w.tan[nx + 1] = dl / stepnorm;
-    }
-    advance(&w, T, dT, dl);
-    T += dT;
-    lam += dl;
-    p = last ? pn : r * lam;
-    if (last) lam = p / r;
-    if (!(T > 0.0)) {
-      fail = wg_err_set(&e, WG_ERANGE, "INC: the period became %g at %s = %g", T, s->pname[ip], p);
-      break;
-    }
-    if ((fail = wg_system_set_param(s, ip, p, &e)) != WG_OK) break;
-    b->steps++;
-    if ((fail = products(s, &w, ip, r, T, &e)) != WG_OK) break;
-    wg_label lb = last ? WG_LB_EP : WG_LB_NONE;
-    if (o->detect && !natural && prev_dl != 0.0 && dl * prev_dl < 0.0 && b->n > 1)
-      b->label[b->n - 1] = WG_LB_LP; /* the previous point is the extreme of p */
-    if ((fail = push_point(b, &w, s, io, p, T, natural ? dl : o->ds,
-                           natural ? o->dir : w.tan[nx + 1], lb, &stable, &e)) != WG_OK)
-      break;
-    if (o->detect && !last && stable >= 0 && prev_stable >= 0 && stable != prev_stable &&
-        b->label[b->n - 2] != WG_LB_LP)
-      b->label[b->n - 1] = stability_label(&w);
-    if (stable >= 0) prev_stable = stable;
-    prev_dl = dl;
-    if (o->progress) o->progress(o->progress_ud, step, p, T);
-    if (last) break;
   }
 
 done:

@@ -24,6 +24,7 @@ void wg_cont_par_from_opts(const wg_cont_opts *o, wg_cont_par *par) {
   par->ds = o->ds, par->dsmin = o->dsmin, par->dsmax = o->dsmax;
   par->max_steps = o->max_steps;
   par->kappa = o->kappa, par->fac_min = o->fac_min, par->fac_max = o->fac_max;
+  par->fixed_step = 0;
   par->progress = o->progress, par->progress_ud = o->progress_ud;
 }
 
@@ -37,7 +38,7 @@ wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_
                           wg_err *err) {
   void *c = pb->ctx;
   const char *pn = b->param;
-  double ds = fmin(par->ds, par->dsmax);
+  double ds = par->fixed_step ? par->ds : fmin(par->ds, par->dsmax);
   long step = 0;
   wg_status ret = WG_OK;
   wg_err e2;
@@ -129,7 +130,7 @@ wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_
                pn, pb->param(c, 1), pq > par->pmax ? "pmax" : "pmin", step);
       break;
     }
-    ds = wg_cont_next_ds(par, ds, kappa);
+    if (!par->fixed_step) ds = wg_cont_next_ds(par, ds, kappa);
     pb->advance(c);
   }
   if (pb->label_last_ep && b->n > 0 && b->label[b->n - 1] == WG_LB_NONE)

@@ -23,6 +23,7 @@ typedef struct wg_cont_par {
   double pmin, pmax, ds, dsmin, dsmax;
   long max_steps;
   double kappa, fac_min, fac_max;
+  int fixed_step; /* 1: ds is kept (no step control, no dsmax) */
   void (*progress)(void *ud, long step, double p, double T);
   void *progress_ud;
 } wg_cont_par;
