@@ -915,26 +915,11 @@ wg_status wg_cont_equilibria(wg_system *s, const double *x0, const wg_cont_opts 
                       ip, s->np, s->name);
   const char *pn = s->pname[ip];
   double p0 = s->p[ip];
-  if (!(o->ds > 0) || !(o->dsmin > 0) || !(o->dsmax >= o->dsmin) || !isfinite(o->dsmax))
-    return wg_err_set(err, WG_EARG,
-                      "equilibria: steps must satisfy 0 < dsmin <= dsmax < inf and ds > 0 "
-                      "(ds = %g, dsmin = %g, dsmax = %g)", o->ds, o->dsmin, o->dsmax);
-  if (!(o->pmin < o->pmax) || isnan(o->pmin) || isnan(o->pmax))
-    return wg_err_set(err, WG_EARG, "equilibria: need pmin < pmax (got %g, %g)", o->pmin,
-                      o->pmax);
+  wg_status st = wg_cont_par_check(o, 0, "equilibria", err);
+  if (st != WG_OK) return st;
   if (!(p0 >= o->pmin && p0 <= o->pmax))
     return wg_err_set(err, WG_EARG, "equilibria: the start %s = %g is outside [%g, %g]", pn, p0,
                       o->pmin, o->pmax);
-  if (o->dir != 1 && o->dir != -1)
-    return wg_err_set(err, WG_EARG, "equilibria: dir must be +1 or -1, got %d", o->dir);
-  if (o->max_steps < 1 || o->max_newton < 1 || !(o->newton_tol > 0) || !(o->kappa > 0) ||
-      !(o->fac_min > 0 && o->fac_min <= 1) || !(o->fac_max >= 1))
-    return wg_err_set(err, WG_EARG,
-                      "equilibria: bad options (max_steps %ld, max_newton %d, newton_tol %g, "
-                      "kappa %g, fac_min %g, fac_max %g)", o->max_steps, o->max_newton,
-                      o->newton_tol, o->kappa, o->fac_min, o->fac_max);
-  if (o->nuz > 0 && o->uz == NULL)
-    return wg_err_set(err, WG_EARG, "equilibria: nuz = %d but uz is NULL", o->nuz);
   for (int i = 0; i < n; i++)
     if (!isfinite(x0[i]))
       return wg_err_set(err, WG_EARG, "equilibria: the start x0[%d] = %g is not finite", i + 1,
@@ -944,7 +929,7 @@ wg_status wg_cont_equilibria(wg_system *s, const double *x0, const wg_cont_opts 
   memset(&q, 0, sizeof q);
   q.s = s, q.o = o, q.ip = ip;
   eqw *wp = &q.w;
-  wg_status st = eqw_init(wp, n, err);
+  st = eqw_init(wp, n, err);
   if (st != WG_OK) return st;
   int nuz = o->nuz > 0 ? o->nuz : 0, maxsp = 4 + nuz;
   q.nuz = nuz, q.maxsp = maxsp;

@@ -369,14 +369,8 @@ static wg_status check_common(const wg_system *s, int m, double T0, const wg_inc
     return wg_err_set(err, WG_EARG, "INC: parameter index ip = %d outside [0, %d)", o->ip, s->np);
   if (!(io->r > 0.0) || !isfinite(io->r))
     return wg_err_set(err, WG_EARG, "INC: the parameter scale r = %g must be positive", io->r);
-  if (!(o->ds > 0.0) || !isfinite(o->ds))
-    return wg_err_set(err, WG_EARG, "INC: the step ds = %g must be positive", o->ds);
-  if (o->dir != 1 && o->dir != -1)
-    return wg_err_set(err, WG_EARG, "INC: dir = %d must be +1 or -1", o->dir);
-  if (o->max_steps < 0)
-    return wg_err_set(err, WG_EARG, "INC: max_steps = %ld must not be negative", o->max_steps);
-  if (!(o->pmin <= o->pmax))
-    return wg_err_set(err, WG_EARG, "INC: pmin = %g > pmax = %g", o->pmin, o->pmax);
+  wg_status st = wg_cont_par_check(o, 1, "INC", err);
+  if (st != WG_OK) return st;
   if (!(io->mu_err_max > 0.0))
     return wg_err_set(err, WG_EARG, "INC: mu_err_max = %g must be positive", io->mu_err_max);
   return WG_OK;

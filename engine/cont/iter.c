@@ -137,3 +137,53 @@ wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_
     b->label[b->n - 1] = WG_LB_EP;
   return ret;
 }
+
+/* The one set of rules for the continuation and event options of every problem (iter.h). */
+wg_status wg_cont_par_check(const wg_cont_opts *o, int fixed_step, const char *who,
+                            wg_err *err) {
+  if (!o) return wg_err_set(err, WG_EARG, "%s: no options", who);
+  if (!(o->pmin < o->pmax) || isnan(o->pmin) || isnan(o->pmax))
+    return wg_err_set(err, WG_EARG, "%s: pmin = %g must be below pmax = %g", who, o->pmin,
+                      o->pmax);
+  if (!(o->dsmin > 0) || !isfinite(o->dsmin))
+    return wg_err_set(err, WG_EARG, "%s: dsmin must be positive and finite, got %g", who,
+                      o->dsmin);
+  if (!(o->dsmax >= o->dsmin) || !isfinite(o->dsmax))
+    return wg_err_set(err, WG_EARG, "%s: dsmax = %g must be finite and >= dsmin = %g", who,
+                      o->dsmax, o->dsmin);
+  if (fixed_step) {
+    if (!(o->ds > 0) || !isfinite(o->ds))
+      return wg_err_set(err, WG_EARG, "%s: the step ds = %g must be positive and finite", who,
+                        o->ds);
+  } else if (!(o->ds >= o->dsmin && o->ds <= o->dsmax)) {
+    return wg_err_set(err, WG_EARG, "%s: ds = %g must lie in [dsmin, dsmax] = [%g, %g]", who,
+                      o->ds, o->dsmin, o->dsmax);
+  }
+  if (o->dir != 1 && o->dir != -1)
+    return wg_err_set(err, WG_EARG, "%s: dir must be +1 or -1, got %d", who, o->dir);
+  if (o->max_steps < 0)
+    return wg_err_set(err, WG_EARG, "%s: max_steps = %ld must not be negative (0: the start "
+                      "alone)", who, o->max_steps);
+  if (!fixed_step) {
+    if (o->max_newton < 1)
+      return wg_err_set(err, WG_EARG, "%s: max_iter (max_newton) must be >= 1, got %d", who,
+                        o->max_newton);
+    if (!(o->newton_tol > 0) || !isfinite(o->newton_tol))
+      return wg_err_set(err, WG_EARG, "%s: tol (newton_tol) must be positive, got %g", who,
+                        o->newton_tol);
+    if (!(o->kappa > 0 && o->kappa < 1))
+      return wg_err_set(err, WG_EARG, "%s: kappa must lie in (0, 1), got %g", who, o->kappa);
+    if (!(o->fac_min > 0 && o->fac_min <= 1))
+      return wg_err_set(err, WG_EARG, "%s: fac_min must lie in (0, 1], got %g", who,
+                        o->fac_min);
+    if (!(o->fac_max >= 1) || !isfinite(o->fac_max))
+      return wg_err_set(err, WG_EARG, "%s: fac_max must be >= 1, got %g", who, o->fac_max);
+  }
+  if (o->nuz < 0 || (o->nuz > 0 && !o->uz))
+    return wg_err_set(err, WG_EARG, "%s: nuz = %d with uz %s", who, o->nuz,
+                      o->uz ? "given" : "NULL");
+  for (int j = 0; j < o->nuz; j++)
+    if (!isfinite(o->uz[j]))
+      return wg_err_set(err, WG_EARG, "%s: uz[%d] is not finite", who, j);
+  return WG_OK;
+}

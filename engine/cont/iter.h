@@ -68,6 +68,14 @@ typedef struct wg_cont_problem {
 wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_branch *b,
                           wg_err *err);
 
+/* The one set of rules for the continuation options (pmin < pmax; 0 < dsmin <= dsmax < inf;
+ * ds in [dsmin, dsmax], or only ds > 0 for a fixed-step problem (INC); dir = +-1;
+ * max_steps >= 0, 0 giving the start point alone; max_iter >= 1, tol > 0, kappa in (0, 1),
+ * fac_min in (0, 1], fac_max >= 1 for problems with a corrector and step control) and the
+ * events (uz finite, nuz >= 0). Messages start with `who`. */
+wg_status wg_cont_par_check(const wg_cont_opts *o, int fixed_step, const char *who,
+                            wg_err *err);
+
 /* The step-size rule of Dimitriadis 2008 Eqs. 18-19: ds sqrt(kappa_target / kappa), the factor
  * clipped to [fac_min, fac_max] (fac_max when kappa = 0), the step to [dsmin, dsmax]. */
 double wg_cont_next_ds(const wg_cont_par *par, double ds, double kappa);

@@ -207,33 +207,8 @@ wg_status wg_sh_check_opts(const wg_system *s, const wg_cont_opts *o, wg_err *er
   if (o->ip < 0 || o->ip >= s->np)
     return wg_err_set(err, WG_EARG, "cont: ip = %d is not a parameter of %s (it has %d)",
                       o->ip, s->name, s->np);
-  if (!(o->pmin < o->pmax) || isnan(o->pmin) || isnan(o->pmax))
-    return wg_err_set(err, WG_EARG, "cont: pmin = %g must be below pmax = %g", o->pmin,
-                      o->pmax);
-  if (!(o->dsmin > 0) || !isfinite(o->dsmin))
-    return wg_err_set(err, WG_EARG, "cont: dsmin must be positive and finite, got %g",
-                      o->dsmin);
-  if (!(o->dsmax >= o->dsmin) || !isfinite(o->dsmax))
-    return wg_err_set(err, WG_EARG, "cont: dsmax = %g must be finite and >= dsmin = %g",
-                      o->dsmax, o->dsmin);
-  if (!(o->ds >= o->dsmin && o->ds <= o->dsmax))
-    return wg_err_set(err, WG_EARG, "cont: ds = %g must lie in [dsmin, dsmax] = [%g, %g]",
-                      o->ds, o->dsmin, o->dsmax);
-  if (o->dir != 1 && o->dir != -1)
-    return wg_err_set(err, WG_EARG, "cont: dir must be +1 or -1, got %d", o->dir);
-  if (o->max_steps < 1)
-    return wg_err_set(err, WG_EARG, "cont: max_steps must be >= 1, got %ld", o->max_steps);
-  if (o->max_newton < 1)
-    return wg_err_set(err, WG_EARG, "cont: max_newton must be >= 1, got %d", o->max_newton);
-  if (!(o->newton_tol > 0) || !isfinite(o->newton_tol))
-    return wg_err_set(err, WG_EARG, "cont: newton_tol must be positive, got %g",
-                      o->newton_tol);
-  if (!(o->kappa > 0 && o->kappa < 1))
-    return wg_err_set(err, WG_EARG, "cont: kappa must lie in (0, 1), got %g", o->kappa);
-  if (!(o->fac_min > 0 && o->fac_min <= 1))
-    return wg_err_set(err, WG_EARG, "cont: fac_min must lie in (0, 1], got %g", o->fac_min);
-  if (!(o->fac_max >= 1) || !isfinite(o->fac_max))
-    return wg_err_set(err, WG_EARG, "cont: fac_max must be >= 1, got %g", o->fac_max);
+  wg_status st = wg_cont_par_check(o, 0, "cont", err);
+  if (st != WG_OK) return st;
   if (o->phase_index < -1 || o->phase_index >= s->nx)
     return wg_err_set(err, WG_EARG, "cont: phase_index must be -1 or in [0, %d), got %d",
                       s->nx, o->phase_index);
@@ -256,12 +231,6 @@ wg_status wg_sh_check_opts(const wg_system *s, const wg_cont_opts *o, wg_err *er
   if (!(o->mu_err_max > 0))
     return wg_err_set(err, WG_EARG, "cont: mu_err_max must be positive, got %g",
                       o->mu_err_max);
-  if (o->nuz < 0 || (o->nuz > 0 && !o->uz))
-    return wg_err_set(err, WG_EARG, "cont: nuz = %d with uz %s", o->nuz,
-                      o->uz ? "given" : "NULL");
-  for (int j = 0; j < o->nuz; j++)
-    if (!isfinite(o->uz[j]))
-      return wg_err_set(err, WG_EARG, "cont: uz[%d] is not finite", j);
   return WG_OK;
 }
 
