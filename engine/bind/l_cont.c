@@ -85,7 +85,7 @@ static int param_index(lua_State *L, wg_system *s, int opt, const char *key, con
 
 static const char *const cont_optnames[] = {
     "param", "pmin", "pmax", "ds", "dsmin", "dsmax", "dir", "max_steps", "natural",
-    "max_newton", "newton_tol", "kappa", "fac_min", "fac_max", "phase", "phase_integral",
+    "max_iter", "tol", "kappa", "fac_min", "fac_max", "phase", "phase_integral",
     "jacobian", "segments", "method", "rtol", "atol", "nsamples", "mu_err_max", "detect", "uz",
     "progress", "x0", "eps", "T", "m", "r", NULL};
 
@@ -106,8 +106,8 @@ static int read_cont_opts(lua_State *L, int idx, int sysidx, wg_system *s, wg_co
   if (o->dir != 1 && o->dir != -1) wg_error(L, fn, "option 'dir' must be 1 or -1, got %d", o->dir);
   o->max_steps = (long)wg_optinteger(L, idx, "max_steps", o->max_steps, fn);
   o->natural = wg_optbool(L, idx, "natural", o->natural, fn);
-  o->max_newton = (int)wg_optinteger(L, idx, "max_newton", o->max_newton, fn);
-  o->newton_tol = wg_optnumber(L, idx, "newton_tol", o->newton_tol, fn);
+  o->max_newton = (int)wg_optinteger(L, idx, "max_iter", o->max_newton, fn);
+  o->newton_tol = wg_optnumber(L, idx, "tol", o->newton_tol, fn);
   o->kappa = wg_optnumber(L, idx, "kappa", o->kappa, fn);
   o->fac_min = wg_optnumber(L, idx, "fac_min", o->fac_min, fn);
   o->fac_max = wg_optnumber(L, idx, "fac_max", o->fac_max, fn);

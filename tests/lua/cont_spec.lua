@@ -134,13 +134,13 @@ describe("wagner.cont on a Hopf normal form", function()
     for _, n in ipairs { 1, m } do
       s:set("mu", -0.1)
       local ok = pcall(wg.cont.lco, s, { x0 = { R, 0 }, T = 2 * math.pi },
-        { param = "mu", segments = n, max_steps = 1, max_newton = 20, progress = false })
+        { param = "mu", segments = n, max_steps = 1, max_iter = 20, progress = false })
       assert.is_false(ok, n)
     end
     -- from the given starts: the analytic cycles along the branch (segments = the rows)
     s:set("mu", -0.1)
     local b = wg.cont.lco(s, { T = T0, segments = segs },
-      { param = "mu", pmin = -0.15, pmax = -0.05, dsmax = 0.1, max_newton = 20, progress = false, warn = false })
+      { param = "mu", pmin = -0.15, pmax = -0.05, dsmax = 0.1, max_iter = 20, progress = false, warn = false })
     assert.is_true(#b >= 3)
     local p1 = b:point(1)
     assert.is_true(math.abs(p1.p + 0.1) < 1e-12)
@@ -156,12 +156,12 @@ describe("wagner.cont on a Hopf normal form", function()
     -- a list of states works too, with x0 (= the first row) and a matching segments option
     s:set("mu", -0.1)
     local c = wg.cont.lco(s, { x0 = rows[1], T = T0, segments = rows },
-      { param = "mu", segments = m, max_steps = 1, max_newton = 20, progress = false, warn = false })
+      { param = "mu", segments = m, max_steps = 1, max_iter = 20, progress = false, warn = false })
     assert.is_true(math.abs(c:point(1).amp.x - R) < 1e-10)
     -- bad segment starts: clear errors with the numbers
     local function bad(start, opts, msg)
       s:set("mu", -0.1)
-      local o = { param = "mu", max_steps = 1, max_newton = 20, progress = false }
+      local o = { param = "mu", max_steps = 1, max_iter = 20, progress = false }
       for k, v in pairs(opts) do o[k] = v end
       local ok, err = pcall(wg.cont.lco, s, start, o)
       assert.is_false(ok)

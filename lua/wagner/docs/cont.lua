@@ -2,9 +2,11 @@
 local opts = [[Options (all optional except param where no Hopf point gives it): param (the continuation
 parameter's name), pmin, pmax (the branch ends, EP, where p leaves them), ds, dsmin, dsmax
 (pseudo-arclength steps in the scaled norm of docs/methods/continuation.md), dir (+1 or -1:
-the initial direction of p), max_steps (500), natural (true: natural-parameter continuation),
-max_newton (8), newton_tol (1e-9), kappa (the target contraction rate of the corrector, seed
-Eqs. 18-19), fac_min, fac_max (bounds of the step change per step), phase (the state fixed
+the initial direction of p), max_steps (500; 0 gives the corrected start alone, for every
+problem), natural (true: natural-parameter continuation), max_iter (8, the corrector's
+iterations per step; the old name max_newton still works, with a deprecation warning), tol
+(1e-9, on the scaled correction; old name newton_tol), kappa (the target contraction rate of
+the corrector, Dimitriadis 2008 Eqs. 18-19), fac_min, fac_max (bounds of the step change per step), phase (the state fixed
 by the phase condition; default the one moving fastest at x0), phase_integral (true: the
 integral phase condition), jacobian ("variational" (default), "fd" or "broyden"), method,
 rtol, atol (the integrator of the flow: dop853, 1e-10, 1e-12), nsamples (samples per orbit
@@ -26,14 +28,14 @@ return {
 equilibrium (default 0), omega the frequency to look for (default: the complex pair with the
 largest real part). The system is left at h.p.]] },
   { name = "wagner.cont.lco", sig = "b = wagner.cont.lco(sys, start, {pmax =, ...})",
-    summary = "Continuation of limit cycles by shooting (seed 000 Sec. II): from a Hopf point, an orbit {x0 =, T =} (with segments = its segment starts for multiple shooting), a converged Trajectory, or a Branch to resume.",
-    text = "From a Hopf point the start is seed Eq. 13's eigenvector guess (eps = its amplitude). Floquet multipliers at every point; folds (LP), period doubling (PD), Neimark-Sacker (NS) and branch points (BP) are located and marked.\n"
+    summary = "Continuation of limit cycles by shooting (Dimitriadis 2008, Sec. II): from a Hopf point, an orbit {x0 =, T =} (with segments = its segment starts for multiple shooting), a converged Trajectory, or a Branch to resume.",
+    text = "From a Hopf point the start is Dimitriadis 2008 Eq. 13's eigenvector guess (eps = its amplitude). Floquet multipliers at every point; folds (LP), period doubling (PD), Neimark-Sacker (NS) and branch points (BP) are located and marked.\n"
       .. "Option segments = m (default 1) is multiple shooting: the period in m segments, the unknowns their starts. From an orbit {x0 =, T =} the segment starts are made by integrating x0, which fails for a strongly unstable orbit; give them as start = {T =, segments = X} instead (X an m x nx Matrix or a list of m states, row j the state at (j - 1) T / m; x0 optional, row 1; option segments defaults to m, another value is an error).\n" .. opts },
   { name = "wagner.cont.switch", sig = "b = wagner.cont.switch(sys, branch, k, {ds = 0.01, dir = 1, pmax =, ...})",
     summary = "Follows the branch that emanates from point k of an LCO branch: a branch point (BP, e.g. a symmetry-breaking pitchfork) or a period doubling (PD: the new branch has twice the period).",
     text = "The new direction is the unit vector of the two-dimensional kernel of the shooting Jacobian (over 2T at a PD) orthogonal to the old branch; the first point lies at distance ds (a fraction of the orbit's amplitude) along it, dir = -1 the other half-branch. param defaults to the branch's. Point 1 of the result is the BP or PD point, then the continuation as wagner.cont.lco (docs/methods/continuation-findings.md).\n" .. opts },
   { name = "wagner.cont.inc", sig = "b = wagner.cont.inc(sys, start, {param =, m = 200, r = 1, ds =, natural =, ...})",
-    summary = "Incremental numerical continuation (seed 000 Sec. III): the orbit at m points, one linear solve per step, no Newton iterations; first order in 1/m.",
+    summary = "Incremental numerical continuation (Dimitriadis 2008, Sec. III): the orbit at m points, one linear solve per step, no Newton iterations; first order in 1/m.",
     text = [[start is an orbit {x0 =, T =} or a converged Trajectory. r scales the parameter (Sec. VI.B:
 the continuation runs in p / r). Multipliers are the eigenvalues of the Euler product of the
 monodromy matrix, approximate (their trivial one is off by about 10/m on a Hopf normal form
