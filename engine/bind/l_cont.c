@@ -86,7 +86,8 @@ static int param_index(lua_State *L, wg_system *s, int opt, const char *key, con
 static const char *const cont_optnames[] = {
     "param", "pmin", "pmax", "ds", "dsmin", "dsmax", "dir", "max_steps", "natural",
     "max_iter", "tol", "kappa", "fac_min", "fac_max", "phase", "phase_integral",
-    "jacobian", "segments", "method", "rtol", "atol", "nsamples", "mu_err_max", "detect", "uz",
+    "jacobian", "segments", "method", "rtol", "atol", "nsamples", "mu_err_max", "amp_floor",
+    "hold_after_reject", "detect", "uz",
     "progress", "x0", "eps", "T", "m", "r", NULL};
 
 /* reads the options table at idx; the UZ list (if any) stays pushed (returns 1 then) */
@@ -117,6 +118,8 @@ static int read_cont_opts(lua_State *L, int idx, int sysidx, wg_system *s, wg_co
   o->atol = wg_optnumber(L, idx, "atol", o->atol, fn);
   o->nsamples = (int)wg_optinteger(L, idx, "nsamples", o->nsamples, fn);
   o->mu_err_max = wg_optnumber(L, idx, "mu_err_max", o->mu_err_max, fn);
+  o->amp_floor = wg_optnumber(L, idx, "amp_floor", o->amp_floor, fn);
+  o->hold_after_reject = wg_optbool(L, idx, "hold_after_reject", o->hold_after_reject, fn);
   o->detect = wg_optbool(L, idx, "detect", o->detect, fn);
   if (lua_getfield(L, idx, "phase") != LUA_TNIL) {
     if (lua_type(L, -1) == LUA_TNUMBER) {

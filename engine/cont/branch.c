@@ -34,6 +34,7 @@ void wg_cont_opts_default(wg_cont_opts *o) {
   o->kappa = 0.1;
   o->fac_min = 0.5;
   o->fac_max = 2.0;
+  o->hold_after_reject = 1;
   o->phase_index = -1;
   o->phase_integral = 0;
   o->jac = WG_SHOOT_VARIATIONAL;
@@ -43,6 +44,7 @@ void wg_cont_opts_default(wg_cont_opts *o) {
   o->atol = 1e-12;
   o->nsamples = 256;
   o->mu_err_max = 1e-3;
+  o->amp_floor = 0.0;
   o->detect = 1;
   o->uz = NULL;
   o->nuz = 0;

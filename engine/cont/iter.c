@@ -12,7 +12,10 @@
  *   6. the problem's own end (stop), the bound, or
  *   7. step control (Dimitriadis 2008, Eqs. 18-19) on the corrector's contraction rate kappa:
  *        ds <- clip(ds clip(sqrt(kappa_t / kappa), fac_min, fac_max), dsmin, dsmax)
- *      and the trial becomes the current point.
+ *      except that a step reached only after a rejected trial does not grow the next one
+ *      (hold_after_reject, default on: without it the step doubles back into the length that
+ *      was just rejected, e.g. four times in a row at the second fold of the Lee airfoil), and
+ *      the trial becomes the current point.
  */
 #include <math.h>
 #include <stdio.h>
@@ -25,6 +28,7 @@ void wg_cont_par_from_opts(const wg_cont_opts *o, wg_cont_par *par) {
   par->max_steps = o->max_steps;
   par->kappa = o->kappa, par->fac_min = o->fac_min, par->fac_max = o->fac_max;
   par->fixed_step = 0;
+  par->hold_after_reject = o->hold_after_reject;
   par->progress = o->progress, par->progress_ud = o->progress_ud;
 }
 
@@ -60,7 +64,7 @@ wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_
     if (pb->begin) pb->begin(c);
     /* predictor and corrector, halving the step on failure */
     double kappa = 0;
-    int fatal = 0;
+    int fatal = 0, nrej = 0;
     wg_status st;
     for (;;) {
       wg_err_clear(&e2);
@@ -68,6 +72,7 @@ wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_
       st = pb->correct(c, ds, &kappa, &fatal, &e2);
       if (st == WG_OK || fatal) break;
       b->rejected++;
+      nrej++;
       ds *= 0.5;
       if (ds < par->dsmin) break;
       if (pb->reject) pb->reject(c);
@@ -130,7 +135,10 @@ wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_
                pn, pb->param(c, 1), pq > par->pmax ? "pmax" : "pmin", step);
       break;
     }
-    if (!par->fixed_step) ds = wg_cont_next_ds(par, ds, kappa);
+    if (!par->fixed_step) {
+      double dn = wg_cont_next_ds(par, ds, kappa);
+      ds = (nrej > 0 && par->hold_after_reject) ? fmin(ds, dn) : dn;
+    }
     pb->advance(c);
   }
   if (pb->label_last_ep && b->n > 0 && b->label[b->n - 1] == WG_LB_NONE)
@@ -145,6 +153,9 @@ wg_status wg_cont_par_check(const wg_cont_opts *o, int fixed_step, const char *w
   if (!(o->pmin < o->pmax) || isnan(o->pmin) || isnan(o->pmax))
     return wg_err_set(err, WG_EARG, "%s: pmin = %g must be below pmax = %g", who, o->pmin,
                       o->pmax);
+  if (!(o->amp_floor >= 0) || !isfinite(o->amp_floor))
+    return wg_err_set(err, WG_EARG, "%s: amp_floor = %g must be >= 0 and finite", who,
+                      o->amp_floor);
   if (!(o->dsmin > 0) || !isfinite(o->dsmin))
     return wg_err_set(err, WG_EARG, "%s: dsmin must be positive and finite, got %g", who,
                       o->dsmin);

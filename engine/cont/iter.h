@@ -24,6 +24,7 @@ typedef struct wg_cont_par {
   long max_steps;
   double kappa, fac_min, fac_max;
   int fixed_step; /* 1: ds is kept (no step control, no dsmax) */
+  int hold_after_reject; /* 1: a step that needed a rejected trial does not grow the next */
   void (*progress)(void *ud, long step, double p, double T);
   void *progress_ud;
 } wg_cont_par;

@@ -363,9 +363,9 @@ shoot *wg_sh_shoot_new(wg_system *s, const wg_cont_opts *o, wg_err *err) {
   oo.events = sh->nsw > 0; /* the state alone: kinks located by the stepper's events */
   oo.tout = sh->tout, oo.ntout = sh->ns + 1;
   if (!(sh->ox = wg_ode_new(s, &oo, err))) goto fail_quiet;
-  /* the augmented wg_sh_flow: modes are frozen per segment by wg_sh_flow_var_events, not by the stepper */
+  /* the augmented flow: modes are frozen per segment by flow_var_events, not by the stepper */
   oo.events = 0;
-  /* the variational wg_sh_flow keeps no output: the dense output of DOP853 costs three more
+  /* the variational flow keeps no output: the dense output of DOP853 costs three more
    * evaluations of the (nx + 1) nx augmented field per step, so the samples of a converged
    * orbit come from one integration of the state alone (sample_orbit) */
   oo.tout = NULL, oo.ntout = 0;
@@ -385,7 +385,7 @@ fail_quiet:
 
 /* Newton from q->u (the predictor) on the shooting equations with the current phase and last
  * rows (sh->ph, ph_ref, sh->lr, lr_ref). want_S: the Jacobian's p column is wanted (p free or
- * a wg_sh_tangent to compute); cont: a continuation step (strict divergence tests). On success q->J
+ * a tangent to compute); cont: a continuation step (strict divergence tests). On success q->J
  * holds the Jacobian at (or within the tolerance of) the solution. */
 wg_status wg_sh_newton(shoot *sh, pt *q, int want_S, int cont, wg_err *err) {
   int n = sh->nx, N = sh->N, m = sh->m, nm = sh->nm, iT = sh->iT, iP = sh->iP;
@@ -482,7 +482,7 @@ wg_status wg_sh_newton(shoot *sh, pt *q, int want_S, int cont, wg_err *err) {
   q->iters = it;
   q->kappa = it >= 2 && nrm1 > 0 ? nrm2 / nrm1 : 0.0;
   if (o->jac == WG_SHOOT_BROYDEN && it > 1) {
-    /* the exact Jacobian at the solution, for the wg_sh_tangent and the multipliers */
+    /* the exact Jacobian at the solution, for the tangent and the multipliers */
     if ((st = wg_sh_flow(sh, q->u, vmode, NULL, sh->xT, q->J, err)) != WG_OK) return st;
   }
   return WG_OK;
@@ -491,7 +491,7 @@ wg_status wg_sh_newton(shoot *sh, pt *q, int want_S, int cont, wg_err *err) {
 /* Extremes, multipliers, stability of a converged point. */
 wg_status wg_sh_finish_point(shoot *sh, pt *q, wg_err *err) {
   /* the samples: one integration of the state alone at the converged u (the finite-difference
-   * corrector's last base wg_sh_flow is one already) */
+   * corrector's last base flow is one already) */
   if (sh->o.jac != WG_SHOOT_FD) {
     wg_status st = wg_sh_flow(sh, q->u, FLOW_X, sh->tx, sh->xT, NULL, err);
     if (st != WG_OK) return st;
@@ -501,7 +501,7 @@ wg_status wg_sh_finish_point(shoot *sh, pt *q, wg_err *err) {
   return wg_sh_floquet(sh, q, err);
 }
 
-/* The wg_sh_tangent at q with the current phase row and last row lr (Eq. 16): [J; ph; lr] z = e_N,
+/* The tangent at q with the current phase row and last row lr (Eq. 16): [J; ph; lr] z = e_N,
  * then normalised (Eq. 17) in q's own weights; sets q->tz and q->tp (dp/ds). For natural
  * continuation (lr = e_p) the direction is kept with dp = dir. */
 wg_status wg_sh_tangent(shoot *sh, pt *q, int natural, int dir, wg_err *err) {
@@ -517,14 +517,14 @@ wg_status wg_sh_tangent(shoot *sh, pt *q, int natural, int dir, wg_err *err) {
   memcpy(sh->w, wsave, (size_t)N * sizeof(double));
   sh->wamp = wamp;
   if (!(a > 0) || !isfinite(a))
-    return wg_err_set(err, WG_ESINGULAR, "shooting: degenerate wg_sh_tangent at p = %.10g",
+    return wg_err_set(err, WG_ESINGULAR, "shooting: degenerate tangent at p = %.10g",
                       q->u[N - 1]);
   for (int i = 0; i < N; i++) q->tz[i] = natural ? sh->z[i] : sh->z[i] / a;
   q->tp = sh->z[N - 1] / a;
   return WG_OK;
 }
 
-/* The phase row from a reference orbit (x0, f(x0), wg_sh_extremes): x0[k] fixed with k the component
+/* The phase row from a reference orbit (x0, f(x0), extremes): x0[k] fixed with k the component
  * of f largest relative to its amplitude (or opts.phase_index), or the Poincare condition. */
 void wg_sh_set_phase(shoot *sh, const double *x0, const double *f0, const double *xmax,
                       const double *xmin) {
@@ -570,7 +570,7 @@ long wg_sh_push_pt(shoot *sh, wg_branch *b, long at, const pt *q, wg_label lab, 
                           q->mu_err, q->stable, q->iters, q->ds, q->tp, lab, err);
 }
 
-/* The shooting problem wg_sh_run by the continuation iterator (iter.h): the current point sh->P, the
+/* The shooting problem run by the continuation iterator (iter.h): the current point sh->P, the
  * trial sh->Q. */
 typedef struct shprob {
   shoot *sh;
@@ -589,10 +589,10 @@ static void sh_begin(void *ctx) {
   wg_sh_set_phase(sh, P->u, sh->fx, P->xmax, P->xmin);
   wg_sh_set_weights(sh, P->u, P->amp);
   {
-    /* P's wg_sh_tangent solves P's old phase row; (f(x0), 0, 0) is in the kernel of the shooting
+    /* P's tangent solves P's old phase row; (f(x0), 0, 0) is in the kernel of the shooting
      * Jacobian (a shift along the orbit), so adding the multiple of it that satisfies the
-     * new row keeps a wg_sh_tangent. Without this, a change of the phase row (another state
-     * fixed) leaves the new wg_sh_tangent's orientation to its f component, which the arclength
+     * new row keeps a tangent. Without this, a change of the phase row (another state
+     * fixed) leaves the new tangent's orientation to its f component, which the arclength
      * row then reads as the direction of travel: the branch can turn back on itself at a
      * regular point (seen on the freeplay branch near U* = 0.99). */
     const double *fP = sh->fx; /* (f(x_0), ..., f(x_{m-1})) */
@@ -619,14 +619,14 @@ static wg_status sh_correct(void *ctx, double ds, double *kappa, int *fatal, wg_
   pt *P = &sh->P, *Q = &sh->Q;
   wg_status st = wg_sh_correct_at(sh, P, ds, Q, q->c.natural, err);
   if (st == WG_OK && !q->c.natural) {
-    /* reject steps that turn the wg_sh_tangent by more than ~25 degrees */
+    /* reject steps that turn the tangent by more than ~25 degrees */
     double d = 0, qa = 0;
     for (int i = 0; i < N; i++) {
       d += sh->w[i] * P->tz[i] * sh->w[i] * Q->tz[i];
       qa += sh->w[i] * Q->tz[i] * sh->w[i] * Q->tz[i];
     }
     if (d < 0.9 * sqrt(qa) && ds > 2 * sh->o.dsmin)
-      return wg_err_set(err, WG_ENOCONV, "the wg_sh_tangent turned by %.0f degrees",
+      return wg_err_set(err, WG_ENOCONV, "the tangent turned by %.0f degrees",
                         acos(fmax(-1.0, fmin(1.0, d / sqrt(qa)))) * 180 / M_PI);
   }
   if (st == WG_EINTR) *fatal = 1;
@@ -692,7 +692,7 @@ static void sh_advance(void *ctx) {
   pt_swap(&sh->P, &sh->Q);
 }
 
-/* Follows the branch from sh->P (converged, with wg_sh_tangent), appending to b. */
+/* Follows the branch from sh->P (converged, with tangent), appending to b. */
 void wg_sh_run(shoot *sh, wg_branch *b, wg_err *err) {
   shprob q = {.sh = sh, .c = {.natural = sh->o.natural, .bp_P = NAN}, .amp_max = sh->P.amp};
   wg_cont_problem pb = {.ctx = &q, .begin = sh_begin, .correct = sh_correct,
@@ -797,7 +797,7 @@ void wg_sh_fill_stats(shoot *sh, wg_branch *b, long nfev0) {
 }
 
 /* The common end of every branch start: the first point q inserted at row `at` with label lab,
- * the continuation wg_sh_run, the statistics. WG_OK, or the insertion's error (nothing wg_sh_run). */
+ * the continuation run, the statistics. WG_OK, or the insertion's error (nothing run). */
 static wg_status push_and_run(shoot *sh, wg_branch *b, long at, const pt *q, wg_label lab,
                               long nfev0, wg_err *err) {
   if (wg_sh_push_pt(sh, b, at, q, lab, err) < 0) return err ? err->status : WG_ENOMEM;
@@ -828,7 +828,7 @@ wg_status wg_cont_lco(wg_system *s, const double *x0, double T0, const wg_cont_o
     return err ? err->status : WG_ENOMEM;
   }
   if ((st = correct_start(sh, x0, T0, 1, err)) != WG_OK) goto fail;
-  /* the first wg_sh_tangent: [J; ph; e_p] t = [0; 0; dir] (the branch starts in direction dir) */
+  /* the first tangent: [J; ph; e_p] t = [0; 0; dir] (the branch starts in direction dir) */
   set_last_fixed_p(sh, sh->P.u[sh->iP]);
   if ((st = wg_sh_tangent(sh, &sh->P, o->natural, o->dir, err)) != WG_OK) goto fail;
   if (!o->natural && o->dir < 0)
@@ -890,7 +890,7 @@ wg_status wg_cont_lco_from_hopf(wg_system *s, const wg_hopf *h, double eps,
    * t = 0. Newton on (x0, T, p) with the Poincare phase row vi . (x0 - x_guess) = 0 (vi is
    * the guess's velocity direction at t = 0) and the amplitude row
    * vr . (x0 - x_H) = eps |vr|^2: a pseudo-arclength step of length eps from the Hopf point
-   * along its wg_sh_tangent (vr, dT = 0, dp = 0). The side of p is the one where the cycle exists
+   * along its tangent (vr, dT = 0, dp = 0). The side of p is the one where the cycle exists
    * (the sign of the first Lyapunov coefficient): opts.dir does not choose it. */
   pt *q = &sh->P;
   double ref = 0, lref = 0, vin = sqrt(vi2);
@@ -927,7 +927,7 @@ wg_status wg_cont_lco_from_hopf(wg_system *s, const wg_hopf *h, double eps,
     }
   }
   if ((st = wg_sh_finish_point(sh, q, err)) != WG_OK) goto fail;
-  /* its wg_sh_tangent, increasing amplitude: [J; e_k; vr] t = [0; 0; 1] with the regular phase
+  /* its tangent, increasing amplitude: [J; e_k; vr] t = [0; 0; 1] with the regular phase
    * row of the continuation */
   wg_sh_shift_vec(sh, q);
   wg_sh_set_phase(sh, q->u, sh->fx, q->xmax, q->xmin);
@@ -957,7 +957,7 @@ wg_status wg_lco_flow(wg_system *s, const double *x0, double T, const wg_cont_op
   if ((st = check_guess(s, x0, T, err)) != WG_OK) return st;
   if (!xT) return wg_err_set(err, WG_EARG, "cont: no output xT");
   wg_cont_opts o1 = *o;
-  o1.segments = 1; /* the wg_sh_flow map over the whole of [0, T], whatever the segments */
+  o1.segments = 1; /* the flow map over the whole of [0, T], whatever the segments */
   o1.segment_starts = NULL, o1.nsegment_starts = 0;
   shoot *sh = wg_sh_shoot_new(s, &o1, err);
   if (!sh) return err ? err->status : WG_ENOMEM;

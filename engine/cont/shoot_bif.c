@@ -13,8 +13,8 @@
 
 /* ---- the continuation loop ---------------------------------------------------------------- */
 
-/* A corrector wg_sh_solve at arclength s from P along the step's rows (sh->ph, sh->lr; r . tz_P = 1
- * for pseudo-arclength, e_p . tz_P = dir for natural) into q, with its wg_sh_tangent. */
+/* A corrector solve at arclength s from P along the step's rows (sh->ph, sh->lr; r . tz_P = 1
+ * for pseudo-arclength, e_p . tz_P = dir for natural) into q, with its tangent. */
 wg_status wg_sh_correct_at(shoot *sh, const pt *P, double s, pt *q, int natural, wg_err *err) {
   int N = sh->N;
   double ref = 0;
@@ -135,13 +135,13 @@ wg_status wg_sh_locate(shoot *sh, const pt *P, double sb, double fa, double fb, 
  * at the start from the SVD of w_0 DG W^-1 at the trial: b is the left singular vector of the
  * smallest singular value (approximately spanning the complement of the range of DG at the
  * branch point), C = W (z_{N-1}, z_N) the right singular vectors of the two smallest (the
- * kernel plane: the branch wg_sh_tangent and the new branch's direction). The derivatives of g come
+ * kernel plane: the branch tangent and the new branch's direction). The derivatives of g come
  * from the adjoint: with [w; h] solving [DG b; C^T 0]^T [w; h] = e_{N+1},
  *
  *   dg_k/du_i = -w^T (d DG / du_i) v_k = -w^T D^2G[v_k, e_i]
  *            ~= -w^T (DG(u + e v_k) - DG(u)) e_i / e,    e |W v_k| = 1e-6,
  *
- * i.e. one more variational wg_sh_flow per k (the second derivatives in the direction v_k for all
+ * i.e. one more variational flow per k (the second derivatives in the direction v_k for all
  * columns at once; the phase row is linear and drops out). The Newton matrix is
  *
  *   [DG       b]
@@ -152,7 +152,7 @@ wg_status wg_sh_locate(shoot *sh, const pt *P, double sb, double fa, double fb, 
  * size of the numerical symmetry breaking of the integration (w_0 |beta| ~ 1e-13 on the Lee
  * airfoil cases): the point is accepted when w_0 |beta| <= 10 newton_tol, the corrections have
  * fallen below newton_tol, and its arclength lr . (u - u_P) lies inside the step (0, s_Q);
- * otherwise the located trial is kept, as before. The point's wg_sh_tangent is the last trial's
+ * otherwise the located trial is kept, as before. The point's tangent is the last trial's
  * projected (in the scaled norm) on the kernel plane span(v_1, v_2). Cost: three variational
  * flows per iteration (2-3 iterations), once per branch point. */
 
@@ -270,7 +270,7 @@ static wg_status bp_refine(shoot *sh, const pt *P, double sQ, pt *q, double *bet
                     w0 * fabs(beta), s, sQ);
     goto done;
   }
-  /* the point: its Jacobian, wg_sh_extremes, multipliers; the wg_sh_tangent projected on span(v_1, v_2)
+  /* the point: its Jacobian, extremes, multipliers; the tangent projected on span(v_1, v_2)
    * (V from the last iteration) */
   if ((st = wg_sh_flow(sh, q->u, FLOW_VAR_S, NULL, sh->xT, q->J, err)) != WG_OK) goto done;
   if ((st = bp_bordered(sh, q->J, bb, C, M, NULL, ipiv, V, wv, err)) != WG_OK) goto done;
@@ -390,15 +390,15 @@ wg_status wg_sh_specials(shoot *sh, wg_branch *b, step_ctx *c, int *ns_on_q, wg_
 /* ---- branch switching at BP and PD points ---------------------------------------------------
  *
  * At a branch point the kernel of the shooting Jacobian with its phase row, DF = [Phi - I,
- * f(x0), S; ph^T 0 0] ((nx + 1) x (nx + 2)), is two-dimensional: the old branch's wg_sh_tangent t1 and
+ * f(x0), S; ph^T 0 0] ((nx + 1) x (nx + 2)), is two-dimensional: the old branch's tangent t1 and
  * the new branch's t2. Both are taken from the SVD of DF W^-1 (W the weights of the scaled
  * norm): the two right singular vectors of the smallest singular values span the kernel; t1 is
  * the secant of the old branch through the neighbouring points (projected on that plane) and t2
  * the unit vector of the plane orthogonal to it (AUTO's choice; exact for a symmetric pitchfork,
  * whose new branch leaves perpendicularly). At a period doubling the same is done for the
  * doubled period: the orbit traversed twice solves the shooting equations over 2T, and the
- * kernel over 2T holds the old branch's wg_sh_tangent (dx0, 2 dT, dp) and (v, 0, 0), v the
- * eigenvector of the wg_sh_monodromy for -1 (plus a shift along f). The first point of the new branch
+ * kernel over 2T holds the old branch's tangent (dx0, 2 dT, dp) and (v, 0, 0), v the
+ * eigenvector of the monodromy for -1 (plus a shift along f). The first point of the new branch
  * solves the shooting equations with the phase row and the row t2^T W^2 (u - u_B) = ds, from
  * the predictor u_B + ds t2 (o->dir = -1: -ds, the other half-branch). */
 wg_status wg_cont_lco_switch(wg_system *s, const wg_branch *br, long k, const wg_cont_opts *o,
@@ -481,7 +481,7 @@ wg_status wg_cont_lco_switch(wg_system *s, const wg_branch *br, long k, const wg
   B->u[iT] = fac * br->T[k];
   B->u[iP] = br->p[k];
   if ((st = wg_sh_init_segments(sh, B->u, err)) != WG_OK) goto done;
-  /* the Jacobian, wg_sh_extremes and multipliers at the branch point (over 2T for a PD) */
+  /* the Jacobian, extremes and multipliers at the branch point (over 2T for a PD) */
   if ((st = wg_sh_flow(sh, B->u, FLOW_VAR_S, NULL, sh->xT, B->J, err)) != WG_OK) goto done;
   if ((st = wg_sh_finish_point(sh, B, err)) != WG_OK) goto done;
   wg_sh_shift_vec(sh, B);
@@ -544,7 +544,7 @@ wg_status wg_cont_lco_switch(wg_system *s, const wg_branch *br, long k, const wg
       goto done;
     }
     if ((st = wg_sh_finish_point(sh, q, err)) != WG_OK) goto done;
-    /* its wg_sh_tangent, along t2: [J; ph; W^2 t2] z = e_N */
+    /* its tangent, along t2: [J; ph; W^2 t2] z = e_N */
     wg_sh_shift_vec(sh, q);
     wg_sh_set_phase(sh, q->u, sh->fx, q->xmax, q->xmin);
     if ((st = wg_sh_tangent(sh, q, 0, 1, err)) != WG_OK) goto done;

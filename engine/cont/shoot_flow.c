@@ -57,7 +57,7 @@ void wg_sh_aug_free(void *p) {
   free(q);
 }
 
-/* ---- wg_sh_flow map ----------------------------------------------------------------------------- */
+/* ---- flow map ----------------------------------------------------------------------------- */
 
 wg_status wg_sh_set_p(shoot *sh, double p, wg_err *err) {
   if (sh->s->p[sh->ip] == p) return WG_OK;
@@ -154,7 +154,7 @@ static void set_tout(shoot *sh, double T, int j, int samples, double t1) {
   for (; c <= ns; c++) sh->tout[c] = t1 + 1.0 + (double)c;
 }
 
-/* The variational wg_sh_flow of a nonsmooth system (see the head of the file) over [t0, t1] from x:
+/* The variational flow of a nonsmooth system (see the head of the file) over [t0, t1] from x:
  * the event times from a state-only pass with events on, then the augmented system piece by
  * piece with frozen modes and the saltation at each event. Leaves the augmented end state in
  * sh->ysv. The caller has set the state stepper's tout for [t0, t1]. */
@@ -296,8 +296,8 @@ wg_status wg_sh_flow(shoot *sh, const double *u, int mode, wg_traj *tr, double *
   return WG_OK;
 }
 
-/* Forward differences of the wg_sh_flow map (Eq. 11) into J, segment by segment (a perturbation of
- * x_j moves phi_j only); xT holds the base wg_sh_flow's segment ends at u. */
+/* Forward differences of the flow map (Eq. 11) into J, segment by segment (a perturbation of
+ * x_j moves phi_j only); xT holds the base flow's segment ends at u. */
 wg_status wg_sh_flow_fd(shoot *sh, const double *u, const double *xT, double *J, int want_S,
                          double amp, wg_err *err) {
   int n = sh->nx, m = sh->m, nm = sh->nm, N = sh->N;
@@ -434,7 +434,7 @@ void wg_sh_set_weights(shoot *sh, const double *u, double amp) {
   int nm = sh->nm;
   double xm = 0;
   for (int i = 0; i < nm; i++) xm = fmax(xm, fabs(u[i]));
-  double a = fmax(amp, 1e-10 * fmax(1.0, xm));
+  double a = fmax(fmax(amp, sh->o.amp_floor), 1e-10 * fmax(1.0, xm));
   double ws = sh->m > 1 ? 1.0 / (a * sqrt((double)sh->m)) : 1.0 / a;
   sh->wamp = a;
   for (int i = 0; i < nm; i++) sh->w[i] = ws;
@@ -442,7 +442,7 @@ void wg_sh_set_weights(shoot *sh, const double *u, double amp) {
   sh->w[sh->iP] = 1.0 / fmax(fabs(u[sh->iP]), 1.0);
 }
 
-/* Per-state wg_sh_extremes over the samples of the last base integration (ns + 1 samples over one
+/* Per-state extremes over the samples of the last base integration (ns + 1 samples over one
  * period, uniform in t), refined by the parabola through the three samples around each
  * discrete extreme; returns the amplitude scale max_i (max - min) / 2. */
 double wg_sh_extremes(shoot *sh, double *xmax, double *xmin) {
@@ -484,7 +484,7 @@ double wg_sh_extremes(shoot *sh, double *xmax, double *xmin) {
   return amp;
 }
 
-/* The wg_sh_monodromy matrix of q into sh->eA: Phi = J[:, :nx] + I (single shooting), or the product
+/* The monodromy matrix of q into sh->eA: Phi = J[:, :nx] + I (single shooting), or the product
  * Phi_{m-1} ... Phi_0 of the diagonal blocks of the block-cyclic J. */
 void wg_sh_monodromy(shoot *sh, const pt *q) {
   int n = sh->nx, m = sh->m, nm = sh->nm;
@@ -505,7 +505,7 @@ void wg_sh_monodromy(shoot *sh, const pt *q) {
   memcpy(sh->eA, sh->mono, (size_t)n * n * sizeof(double));
 }
 
-/* Floquet multipliers of q's wg_sh_monodromy, sorted by decreasing |mu|; the trivial one, mu_err,
+/* Floquet multipliers of q's monodromy, sorted by decreasing |mu|; the trivial one, mu_err,
  * stability and the PD / NS test functions. */
 wg_status wg_sh_floquet(shoot *sh, pt *q, wg_err *err) {
   int n = sh->nx;
@@ -515,7 +515,7 @@ wg_status wg_sh_floquet(shoot *sh, pt *q, wg_err *err) {
                                        &dummy, 1, sh->ework, sh->elwork);
   if (info != 0)
     return wg_err_set(err, info > 0 ? WG_ENOCONV : WG_ELAPACK,
-                      "shooting: dgeev of the wg_sh_monodromy matrix failed (info %d)", (int)info);
+                      "shooting: dgeev of the monodromy matrix failed (info %d)", (int)info);
   for (int i = 0; i < n; i++) q->mu[i] = CMPLX(sh->wr[i], sh->wi[i]);
   for (int i = 1; i < n; i++) { /* insertion sort by decreasing |mu| (then by Im desc.) */
     double complex v = q->mu[i];

@@ -1,11 +1,16 @@
 -- Benchmark: the whole LCO branch of the Lee airfoil with cubic pitch stiffness beta = 80
--- (seed 000 Fig. 2), from the Hopf point to U*/U*_L = 2.6 through both folds, by shooting
+-- (Dimitriadis 2008, Fig. 2), from the Hopf point to U*/U*_L = 2.6 through both folds, by shooting
 -- with pseudo-arclength continuation and Floquet multipliers at every point.
 --
 --   wagner scripts/bench/lee_branch.lua [--json] [--quick]
 --
 -- Timed: wagner.cont.lco from the located Hopf point with the default settings (the Hopf
 -- location and the model set-up are not timed), wall time, best of 3 runs (1 with --quick).
+-- In the same run, interleaved with those: the old default step control (hold_after_reject =
+-- false: the step may grow right after a rejected trial) and the default settings with a
+-- state-scale floor amp_floor = 0.3 in the scaled norm (the steps next to the Hopf point
+-- then stop being fractions of a vanishing amplitude); their times and ratios to the old
+-- defaults are reported.
 -- Accuracy (untimed): the branch with the default settings and UZ points at U*/U*_L = 1.2,
 -- 1.6, 2.0, 2.2 and 2.5 (three passes through 2.0 and 2.2, between the folds) against the
 -- same branch with tight settings (rtol 1e-12, newton_tol 1e-12, 2048 samples per orbit for
@@ -13,7 +18,9 @@
 -- those points is reported.
 --
 -- JSON keys: seconds, steps, newton_iterations, rhs_evals, flows, points, folds (U*/U*_L of
--- the LP points), amp_rel_err (the accuracy above), target_seconds (0.4).
+-- the LP points), amp_rel_err (the accuracy above), target_seconds (0.4); seconds_old, ratio
+-- (default / old), newton_iterations_old; seconds_floor, ratio_floor, amp_rel_err_floor,
+-- newton_iterations_floor.
 local wg = require "wagner"
 local cli = require "wagner.cli"
 
@@ -27,18 +34,30 @@ local hopf = wg.cont.hopf(sys, { param = "U", near = UL })
 local uz = {}
 for i, r in ipairs { 1.2, 1.6, 2.0, 2.2, 2.5 } do uz[i] = r * UL end
 
-local best, branch = math.huge, nil
+local variants = {
+  { name = "default" },
+  { name = "old", hold_after_reject = false },
+  { name = "floor", amp_floor = 0.3 },
+}
+local best, branches = {}, {}
+for _, v in ipairs(variants) do best[v.name] = math.huge end
 for _ = 1, runs do
-  local t0 = wg.walltime()
-  branch = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, progress = false })
-  best = math.min(best, wg.walltime() - t0)
+  for _, v in ipairs(variants) do
+    local o = { pmax = 2.6 * UL, progress = false, hold_after_reject = v.hold_after_reject,
+                amp_floor = v.amp_floor }
+    local t0 = wg.walltime()
+    branches[v.name] = wg.cont.lco(sys, hopf, o)
+    best[v.name] = math.min(best[v.name], wg.walltime() - t0)
+  end
 end
+local branch = branches.default
 local info = branch:info()
 
 -- accuracy (untimed): the default settings against tight ones, at the UZ points
 local defaults = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, uz = uz, progress = false })
+local floored = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, uz = uz, amp_floor = 0.3, progress = false })
 local ref = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, uz = uz, rtol = 1e-12, atol = 1e-14,
-                                     newton_tol = 1e-12, nsamples = 2048, progress = false })
+                                     tol = 1e-12, nsamples = 2048, progress = false })
 local function uzpoints(b)
   local out = {}
   for _, sp in ipairs(b:special()) do
@@ -46,13 +65,19 @@ local function uzpoints(b)
   end
   return out
 end
-local a, r = uzpoints(defaults), uzpoints(ref)
-local err = 0
-for i = 1, math.min(#a, #r) do
-  for _, s in ipairs { "alpha", "h" } do
-    err = math.max(err, math.abs(a[i].amp[s] / r[i].amp[s] - 1))
+local r = uzpoints(ref)
+local function amp_err(b)
+  local a, e = uzpoints(b), 0
+  for i = 1, math.min(#a, #r) do
+    for _, s in ipairs { "alpha", "h" } do
+      e = math.max(e, math.abs(a[i].amp[s] / r[i].amp[s] - 1))
+    end
   end
+  return e, #a
 end
+local err, na = amp_err(defaults)
+local err_floor = amp_err(floored)
+local a = { n = na }
 local folds = {}
 for _, sp in ipairs(branch:special()) do
   if sp.label == "LP" then folds[#folds + 1] = sp.p / UL end
@@ -60,15 +85,23 @@ end
 
 print("Lee airfoil, beta_alpha = 80: LCO branch from the Hopf point to U*/U*_L = 2.6")
 print(string.format("  %.4f s (best of %d), %d points, %d steps (%d rejected), %d Newton iterations, %d flows, %d f-evaluations",
-                    best, runs, info.points, info.steps, info.rejected, info.newton_iterations, info.flows, info.rhs_evals))
+                    best.default, runs, info.points, info.steps, info.rejected, info.newton_iterations, info.flows, info.rhs_evals))
 print(string.format("  folds at U*/U*_L = %s (published 2.35, 1.85)", table.concat((function()
   local t = {}
   for i, f in ipairs(folds) do t[i] = string.format("%.4f", f) end
   return t
 end)(), ", ")))
-print(string.format("  amplitudes at %d UZ points within %.2e of a tight-tolerance run (%d UZ points there)", #a, err, #r))
+print(string.format("  amplitudes at %d UZ points within %.2e of a tight-tolerance run (%d UZ points there)", a.n, err, #r))
+local io_, fo = branches.old:info(), branches.floor:info()
+print(string.format("  old step control (hold_after_reject = false): %.4f s, %d steps (%d rejected), %d Newton iterations; default/old = %.3f",
+                    best.old, io_.steps, io_.rejected, io_.newton_iterations, best.default / best.old))
+print(string.format("  amp_floor = 0.3: %.4f s, %d steps (%d rejected), %d Newton iterations, amplitude error %.2e; floor/old = %.3f",
+                    best.floor, fo.steps, fo.rejected, fo.newton_iterations, err_floor, best.floor / best.old))
 cli.finish(opts, {
-  seconds = best, steps = info.steps, newton_iterations = info.newton_iterations,
+  seconds = best.default, steps = info.steps, newton_iterations = info.newton_iterations,
   rhs_evals = info.rhs_evals, flows = info.flows, points = info.points, folds = folds,
-  amp_rel_err = err, uz_points = #a, target_seconds = 0.4,
+  amp_rel_err = err, uz_points = a.n, target_seconds = 0.4,
+  seconds_old = best.old, ratio = best.default / best.old, newton_iterations_old = io_.newton_iterations,
+  seconds_floor = best.floor, ratio_floor = best.floor / best.old, amp_rel_err_floor = err_floor,
+  newton_iterations_floor = fo.newton_iterations,
 })

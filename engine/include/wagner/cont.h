@@ -101,6 +101,8 @@ typedef struct wg_cont_opts {
   double kappa;             /* target contraction rate of the corrector, seed Eqs. 18-19
                                (default 0.1; the seed used 0.013) */
   double fac_min, fac_max;  /* bounds of the step change per step (default 0.5, 2) */
+  int hold_after_reject;    /* 1 (default): a step that needed a rejected trial does not grow
+                               the next step (0: the rule of Eqs. 18-19 alone, as before) */
   /* periodic orbits */
   int phase_index;          /* the state fixed by the phase condition x0[i] = its value at the
                                start (-1, default: the component of f(x0) largest in size,
@@ -115,6 +117,11 @@ typedef struct wg_cont_opts {
                                the integrator's dense output around each extreme) */
   double mu_err_max;        /* above this |trivial - 1| a stability change is not trusted and
                                the point's stability is -1 (default 1e-3) */
+  double amp_floor;         /* cycles: the state scale of the scaled norm is
+                               max(A, amp_floor max(1, |x0|_inf)), A the orbit's amplitude: a
+                               floor that keeps the steps next to a Hopf point from being
+                               fractions of a vanishing amplitude (0: no floor, the behaviour
+                               before the floor existed) */
   int detect;               /* detect and locate LP, PD, NS, BP (default 1) */
   const double *uz;         /* parameter values to mark as UZ points (borrowed) */
   int nuz;
