@@ -6,7 +6,10 @@ the initial direction of p), max_steps (500; 0 gives the corrected start alone, 
 problem), natural (true: natural-parameter continuation), max_iter (8, the corrector's
 iterations per step; the old name max_newton still works, with a deprecation warning), tol
 (1e-9, on the scaled correction; old name newton_tol), kappa (the target contraction rate of
-the corrector, Dimitriadis 2008 Eqs. 18-19), fac_min, fac_max (bounds of the step change per step), phase (the state fixed
+the corrector, Dimitriadis 2008 Eqs. 18-19), fac_min, fac_max (bounds of the step change per step),
+hold_after_reject (true: a step that needed a rejected trial does not grow the next), amp_floor
+(0: a floor, in state units, for the amplitude that scales the states in the step norm of
+cycles), phase (the state fixed
 by the phase condition; default the one moving fastest at x0), phase_integral (true: the
 integral phase condition), jacobian ("variational" (default), "fd" or "broyden"), method,
 rtol, atol (the integrator of the flow: dop853, 1e-10, 1e-12), nsamples (samples per orbit
