@@ -83,12 +83,34 @@ static int param_index(lua_State *L, wg_system *s, int opt, const char *key, con
   return ip;
 }
 
+/* The state named or numbered (1-based) by the value on top of the stack, 0-based. */
+static int state_at(lua_State *L, int sysidx, const wg_system *s, const char *key,
+                    const char *fn) {
+  if (lua_type(L, -1) == LUA_TNUMBER) {
+    lua_Integer i = lua_tointeger(L, -1);
+    if (i < 1 || i > s->nx)
+      wg_error(L, fn, "option '%s' must be a state in 1..%d, got %lld", key, s->nx, (long long)i);
+    return (int)i - 1;
+  }
+  const char *name = lua_tostring(L, -1);
+  int r = -1;
+  wg_sysnames(L, sysidx);
+  for (int i = 1; name && i <= (int)luaL_len(L, -1) && r < 0; i++) {
+    lua_geti(L, -1, i);
+    if (strcmp(lua_tostring(L, -1), name) == 0) r = i - 1;
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  if (r < 0) wg_error(L, fn, "option '%s': no state named '%s'", key, name ? name : "?");
+  return r;
+}
+
 static const char *const cont_optnames[] = {
     "param", "pmin", "pmax", "ds", "dsmin", "dsmax", "dir", "max_steps", "natural",
     "max_iter", "tol", "kappa", "fac_min", "fac_max", "phase", "phase_integral",
     "jacobian", "segments", "method", "rtol", "atol", "nsamples", "mu_err_max", "amp_floor",
     "hold_after_reject", "detect", "uz",
-    "progress", "x0", "eps", "T", "m", "r", NULL};
+    "progress", "x0", "eps", "T", "m", "r", "section", "value", "crossing", "tmax", NULL};
 
 /* reads the options table at idx; the UZ list (if any) stays pushed (returns 1 then) */
 static int read_cont_opts(lua_State *L, int idx, int sysidx, wg_system *s, wg_cont_opts *o,
@@ -121,25 +143,7 @@ static int read_cont_opts(lua_State *L, int idx, int sysidx, wg_system *s, wg_co
   o->amp_floor = wg_optnumber(L, idx, "amp_floor", o->amp_floor, fn);
   o->hold_after_reject = wg_optbool(L, idx, "hold_after_reject", o->hold_after_reject, fn);
   o->detect = wg_optbool(L, idx, "detect", o->detect, fn);
-  if (lua_getfield(L, idx, "phase") != LUA_TNIL) {
-    if (lua_type(L, -1) == LUA_TNUMBER) {
-      lua_Integer i = lua_tointeger(L, -1);
-      if (i < 1 || i > s->nx) wg_error(L, fn, "option 'phase' must be a state in 1..%d, got %lld", s->nx, (long long)i);
-      o->phase_index = (int)i - 1;
-    } else {
-      const char *name = lua_tostring(L, -1);
-      int r = -1;
-      wg_sysnames(L, sysidx);
-      for (int i = 1; name && i <= (int)luaL_len(L, -1) && r < 0; i++) {
-        lua_geti(L, -1, i);
-        if (strcmp(lua_tostring(L, -1), name) == 0) r = i - 1;
-        lua_pop(L, 1);
-      }
-      lua_pop(L, 1);
-      if (r < 0) wg_error(L, fn, "option 'phase': no state named '%s'", name ? name : "?");
-      o->phase_index = r;
-    }
-  }
+  if (lua_getfield(L, idx, "phase") != LUA_TNIL) o->phase_index = state_at(L, sysidx, s, "phase", fn);
   lua_pop(L, 1);
   if (lua_getfield(L, idx, "jacobian") != LUA_TNIL) {
     const char *j = lua_tostring(L, -1);
@@ -328,6 +332,50 @@ static int l_equilibria(lua_State *L) {
   newbranch(L);
   int bidx = lua_gettop(L);
   run_cont(L, 1, bidx, &o, want_progress, do_equilibria, x0, fn);
+  lua_pushvalue(L, bidx);
+  return 1;
+}
+
+typedef struct pmap_start {
+  const double *x0;
+  int k, dir;
+  double c, tmax;
+} pmap_start;
+
+static wg_status do_pmap(lua_State *L, wg_system *s, const wg_cont_opts *o, void *ctx,
+                         wg_branch **out, wg_err *err) {
+  const pmap_start *ps = ctx;
+  (void)L;
+  return wg_cont_pmap(s, ps->x0, ps->k, ps->c, ps->dir, ps->tmax, o, out, err);
+}
+
+/* wagner.cont.pmap(sys, {param =, x0 =, section =, value = 0, crossing = 1, tmax = 100, ...}) */
+static int l_pmap(lua_State *L) {
+  const char *fn = "wagner.cont.pmap";
+  wg_system *s = wg_checksystem(L, 1, fn);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  wg_checknargs(L, 2, fn);
+  wg_cont_opts o;
+  read_cont_opts(L, 2, 1, s, &o, -1, fn);
+  pmap_start ps;
+  double *x0 = lua_newuserdatauv(L, sizeof(double) * (size_t)s->nx, 0);
+  if (lua_getfield(L, 2, "x0") == LUA_TNIL) wg_error(L, fn, "option 'x0' (the guess) is required");
+  wg_checkstate(L, -1, 1, s->nx, x0, fn, "x0");
+  lua_pop(L, 1);
+  if (lua_getfield(L, 2, "section") == LUA_TNIL)
+    wg_error(L, fn, "option 'section' (the state of the section x_k = value) is required");
+  ps.k = state_at(L, 1, s, "section", fn);
+  lua_pop(L, 1);
+  ps.x0 = x0;
+  ps.c = wg_optnumber(L, 2, "value", 0.0, fn);
+  ps.dir = (int)wg_optinteger(L, 2, "crossing", 1, fn);
+  if (ps.dir != 1 && ps.dir != -1) wg_error(L, fn, "option 'crossing' must be 1 or -1, got %d", ps.dir);
+  ps.tmax = wg_optnumber(L, 2, "tmax", 100.0, fn);
+  if (!(ps.tmax > 0)) wg_error(L, fn, "option 'tmax' must be positive, got %g", ps.tmax);
+  int want_progress = wg_optbool(L, 2, "progress", 1, fn);
+  newbranch(L);
+  int bidx = lua_gettop(L);
+  run_cont(L, 1, bidx, &o, want_progress, do_pmap, &ps, fn);
   lua_pushvalue(L, bidx);
   return 1;
 }
@@ -941,7 +989,7 @@ static const luaL_Reg branch_methods[] = {
 static const luaL_Reg cont_funcs[] = {
     {"equilibrium", l_equilibrium}, {"equilibria", l_equilibria}, {"hopf", l_hopf},
     {"lco", l_lco},                 {"inc", l_inc},                 {"branch_from", l_branch_from},
-    {"switch", l_switch},
+    {"switch", l_switch},              {"pmap", l_pmap},
     {"interrupted", cont_interrupted}, {NULL, NULL}};
 
 

@@ -20,6 +20,29 @@ local function nf(with_jac)
 end
 
 describe("wagner.cont on a Hopf normal form", function()
+  it("continues the fixed point of the Poincare map on y = 0 with the closed-form radius, return time and multiplier", function()
+    local s = nf(false)
+    s:set("mu", 0.1)
+    local b = wg.cont.pmap(s, { param = "mu", x0 = { 0.3, 0 }, section = "y", pmax = 0.5, ds = 0.05,
+                                dsmax = 0.1, progress = false })
+    assert.is_true(#b >= 3)
+    assert.equal("EP", b:point(-1).label)
+    assert.is_true(math.abs(b:point(-1).p - 0.5) < 1e-14)
+    for k = 1, #b do
+      local p = b:point(k)
+      -- the cycle r = sqrt(mu) crosses y = 0 upwards at x = sqrt(mu), every pi (w = 2); the
+      -- map's multiplier is exp(-2 mu T) = exp(-2 pi mu), the trivial 1 beside it
+      assert.is_true(math.abs(p.x(1) - math.sqrt(p.p)) < 1e-8, k)
+      assert.is_true(math.abs(p.x(2)) < 1e-12, k)
+      assert.is_true(math.abs(p.T - math.pi) < 1e-8, k)
+      assert.is_true(math.abs(p.multipliers[2]:abs() - math.exp(-2 * math.pi * p.p)) < 1e-6, k)
+      assert.equal(true, p.stable)
+    end
+    local ok, msg = pcall(wg.cont.pmap, s, { param = "mu", x0 = { 0.3, 0 }, section = "z" })
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.cont.pmap", 1, true) and msg:find("'section'", 1, true), msg)
+  end)
+
   it("finds the equilibrium, continues it and locates the Hopf point", function()
     local s = nf(true)
     local x, it = wg.cont.equilibrium(s, { 0.1, -0.2 })

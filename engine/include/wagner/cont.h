@@ -243,6 +243,17 @@ wg_status wg_cont_lco_switch(wg_system *s, const wg_branch *br, long k, const wg
                              wg_branch **out, wg_err *err);
 /* ---- end of branch switching ---- */
 
+/* ---- fixed points of a Poincare map (pmap.c) ---- */
+/* Natural-parameter continuation (o->ip, pmin, pmax, ds, dsmin, dsmax, dir, max_steps,
+ * max_newton, newton_tol, kappa, fac_min, fac_max, method, rtol, atol, progress) of the fixed
+ * points of the return map to the section x_k = c (k 0-based) crossed in direction dir (+1:
+ * x_k increasing), from the guess x0 (its x_k is replaced by c) at the system's current
+ * parameter; tmax bounds the return time. Rows: p, T = the return time, x = the fixed point,
+ * the nx - 1 multipliers of the map and the trivial 1 (by decreasing |mu|), mu_err 0, stable
+ * when all |mu| < 1 but the trivial one. Return conventions as for wg_cont_equilibria. */
+wg_status wg_cont_pmap(wg_system *s, const double *x0, int k, double c, int dir, double tmax,
+                       const wg_cont_opts *o, wg_branch **out, wg_err *err);
+
 /* ---- incremental numerical continuation (inc.c) ---- */
 /* Incremental numerical continuation (INC) of periodic orbits, seed 000 Sec. III (Eqs. 22-46)
  * with the scaled parameter of Sec. VI.B. The orbit is carried as m points x_j = x(j T / m),

@@ -43,6 +43,14 @@ largest real part). The system is left at h.p.]] },
 the continuation runs in p / r). Multipliers are the eigenvalues of the Euler product of the
 monodromy matrix, approximate (their trivial one is off by about 10/m on a Hopf normal form
 and 50/m on the Lee airfoil; mu_err_max defaults to 0.25).]] },
+  { name = "wagner.cont.pmap", sig = "b = wagner.cont.pmap(sys, {param =, x0 =, section =, value = 0, crossing = 1, tmax = 100, pmax =, ds =, ...})",
+    summary = "Natural-parameter continuation of the fixed points of a Poincare map: the section x_k = value (section = the state's name or number) crossed in direction crossing (+1: increasing), the return map by the system's integrator with event location.",
+    text = [[x0 is the guess (its section state is replaced by value); tmax bounds the return time. Each
+point's T is the return time, x the fixed point, multipliers the map's own (the eigenvalues of
+its Jacobian, by forward differences) and the trivial 1; stable when all but the trivial one
+lie inside the unit circle. Steps ds of the parameter itself under the step control of the
+other problems (dsmin, dsmax, kappa, fac_min, fac_max, max_iter, tol), pmin/pmax (the last
+point located on the bound), max_steps, method, rtol, atol. No special points other than EP.]] },
   { name = "wagner.cont.load", sig = "b = wagner.cont.load(path)", summary = "Reads a branch written by Branch:save (JSON) or Branch:csv (CSV); either can be resumed with wagner.cont.lco(sys, b, opts).", text = "" },
   { name = "wagner.cont.branch_from", sig = "b = wagner.cont.branch_from(t)", summary = "A Branch from its plain-table form (Branch:raw, Branch:json).", text = "" },
   { name = "wagner.cont.interrupted", sig = "b = wagner.cont.interrupted()", summary = "The branch of the last continuation stopped by Ctrl-C, or nil.", text = "" },
