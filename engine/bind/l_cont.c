@@ -640,6 +640,19 @@ static int branch_len(lua_State *L) {
 static void push_names(lua_State *L, int bidx) { lua_getiuservalue(L, bidx, BUV_NAMES); }
 
 
+#define POINT_MT "wagner.BranchPoint"
+
+/* A point's old field names: iters (now iterations), read with a deprecation warning. */
+static int point_index(lua_State *L) {
+  const char *key = lua_tostring(L, 2);
+  if (key && strcmp(key, "iters") == 0) {
+    wg_deprecated(L, "Branch:point", "iters", "iterations");
+    lua_getfield(L, 1, "iterations");
+    return 1;
+  }
+  return 0;
+}
+
 /* the point k (0-based) as a Lua table */
 static void push_point(lua_State *L, const wg_branch *b, long k, int bidx, const char *fn) {
   int nx = b->nx;
@@ -688,7 +701,8 @@ static void push_point(lua_State *L, const wg_branch *b, long k, int bidx, const
   else lua_pushboolean(L, b->stable[k]);
   lua_setfield(L, -2, "stable");
   lua_pushinteger(L, b->iters[k]);
-  lua_setfield(L, -2, "iters");
+  lua_setfield(L, -2, "iterations");
+  luaL_setmetatable(L, POINT_MT); /* pt.iters: the old name of pt.iterations */
   lua_pushnumber(L, b->ds[k]);
   lua_setfield(L, -2, "ds");
   lua_pushstring(L, wg_label_name((wg_label)b->label[k]));
@@ -765,11 +779,12 @@ static int branch_column(lua_State *L) {
       if (b->stable[k] < 0) lua_pushstring(L, "undecided");
       else lua_pushboolean(L, b->stable[k]);
     }
-    else if (strcmp(name, "iters") == 0) lua_pushinteger(L, b->iters[k]);
+    else if (strcmp(name, "iterations") == 0 || strcmp(name, "iters") == 0)
+      lua_pushinteger(L, b->iters[k]);
     else if (strcmp(name, "ds") == 0) lua_pushnumber(L, b->ds[k]);
     else if (strcmp(name, "mu_err") == 0) lua_pushnumber(L, b->mu_err[k]);
     else if (strcmp(name, "label") == 0) lua_pushstring(L, wg_label_name((wg_label)b->label[k]));
-    else return wg_argerr(L, fn, 2, "no column '%s' (p, %s, T, freq, omega, stable, iters, ds, mu_err, label, or a state)", name, b->param);
+    else return wg_argerr(L, fn, 2, "no column '%s' (p, %s, T, freq, omega, stable, iterations, ds, mu_err, label, or a state)", name, b->param);
     lua_rawseti(L, -2, k + 1);
   }
   return 1;
@@ -1009,6 +1024,10 @@ void wg_open_cont(lua_State *L, int core) {
   lua_pushvalue(L, -1);
   lua_setfield(L, -3, "__index");
   lua_setfield(L, core, "Branch");
+  lua_pop(L, 1);
+  luaL_newmetatable(L, POINT_MT);
+  lua_pushcfunction(L, point_index);
+  lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
   luaL_newmetatable(L, "wagner.HopfBox");
   lua_pushcfunction(L, hopf_box_gc);

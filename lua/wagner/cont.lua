@@ -118,7 +118,7 @@ function Branch.csv(b, path)
   local function num(v) return string.format("%.17g", v) end
   for k, p in ipairs(b:points()) do
     local row = { tostring(p.index), p.label, num(p.p), num(p.T), num(p.freq), tostring(p.stable),
-                  tostring(p.iters), num(p.ds), num(p.mu_err) }
+                  tostring(p.iterations), num(p.ds), num(p.mu_err) }
     for _, t in ipairs { p.amp, p.max, p.min } do
       for i = 1, #names do row[#row + 1] = num(t[i]) end
     end
