@@ -1,4 +1,4 @@
-/* Equilibria, their continuation and their Hopf points (cont.h; seed 000 Sec. II, Eqs. 12-13).
+/* Equilibria, their continuation and their Hopf points (cont.h; Dimitriadis 2008, Sec. II, Eqs. 12-13).
  *
  * Equilibrium (wg_equilibrium). Newton on f(x; p) = 0 at fixed p:
  *     J(x_k) dx = -f(x_k),  x_{k+1} = x_k + dx          (xGETRF + xGETRS)
@@ -14,7 +14,7 @@
  *     f(x, p) = 0,   tau_k . (y - y_k) - ds = 0
  * (natural-parameter continuation, o->natural: the second equation is p - p_k - ds sign(tau_p)
  * = 0). Convergence on the scaled correction max_i |du_i| / (1 + |y_i|) <= newton_tol.
- * Step control by the contraction rate of the corrector (seed Eqs. 18-19):
+ * Step control by the contraction rate of the corrector (Dimitriadis 2008 Eqs. 18-19):
  *     theta = |du_2| / |du_1|,  ds <- ds min(fac_max, max(fac_min, sqrt(kappa / theta)))
  * (fac_max when the corrector converged in one iteration), ds <= dsmax; a failed corrector
  * halves ds, and the branch ends (status WG_ENOCONV) once ds < dsmin.

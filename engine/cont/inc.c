@@ -1,4 +1,4 @@
-/* Incremental numerical continuation (INC) of periodic orbits: seed 000 (Dimitriadis 2008)
+/* Incremental numerical continuation (INC) of periodic orbits: Dimitriadis 2008 (Dimitriadis 2008)
  * Sec. III, Eqs. 22-46, and the scaled parameter of Sec. VI.B.
  *
  * The equations as read here (the extracted text is garbled; rebuilt from the context and
@@ -18,7 +18,7 @@
  *   Discretisation. The orbit is known at m time instances; the derivative is the first-order
  *   forward difference Delta x'_j = (Delta x_{j+1} - Delta x_j) / (tau_{j+1} - tau_j) (Eq. 29)
  *   with tau_j = j / m, so the step is h = 1/m in tau, i.e. T0 / m in time: the time step IS
- *   T / m (the seed's "I + T0 A_j" carries the 1/m of Eq. 29; the m intervals close the period,
+ *   T / m (Dimitriadis 2008's "I + T0 A_j" carries the 1/m of Eq. 29; the m intervals close the period,
  *   x_m = x_0). Eq. 30 is forward Euler on Eq. 27:
  *       Delta x_{j+1} = (I + h T0 A_j) Delta x_j + h (T0 B_j Delta mu + C_j Delta T).  (Eq. 30)
  *   Unrolled from j = 0 (Eq. 31) it is
@@ -52,7 +52,7 @@
  *   The new direction is (Delta x_0, Delta T, Delta mu) / Delta s (Eq. 40), rescaled to unit
  *   length (Eq. 17). The first direction is the solution of Eq. 38 for Delta mu = 1, (v, v_T,
  *   1), normalised, with the sign of o->dir. The norm is the plain Euclidean one in
- *   (x_0, T, mu) as in the seed: the parameter's scale below is what weights it.
+ *   (x_0, T, mu) as in Dimitriadis 2008: the parameter's scale below is what weights it.
  *
  *   Scaled parameter (Sec. VI.B): Eq. 27 is only valid for small increments, "therefore mu
  *   cannot be chosen to be the airspeed ... mu can be chosen as a scaled airspeed mu = V / r,
@@ -654,7 +654,7 @@ wg_status wg_cont_inc(wg_system *s, const double *x0, double T0, int m, const wg
   if (!x0 || !wg_all_finite(x0, (size_t)nx))
     return wg_err_set(err, WG_EARG, "INC: x0 is NULL or not finite");
 
-  /* steps 1-2 of the seed's algorithm: one period of data at t_j = j T0 / m */
+  /* steps 1-2 of Dimitriadis 2008's algorithm: one period of data at t_j = j T0 / m */
   size_t n = (size_t)nx;
   double *X = malloc((size_t)m * n * sizeof(double)), *tout = malloc((size_t)m * sizeof(double));
   wg_traj *tr = wg_traj_new(nx, err);

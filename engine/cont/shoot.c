@@ -1,6 +1,6 @@
-/* Limit cycles by shooting, with pseudo-arclength continuation (seed 000, Sec. II).
+/* Limit cycles by shooting, with pseudo-arclength continuation (Dimitriadis 2008, Sec. II).
  *
- * Unknowns u = (x0[nx], T, p), N = nx + 2 of them. Equations (seed Eqs. 8-10, 14-15):
+ * Unknowns u = (x0[nx], T, p), N = nx + 2 of them. Equations (Dimitriadis 2008 Eqs. 8-10, 14-15):
  *
  *   F(u)  = phi(x0, T; p) - x0 = 0                    (nx)  shooting, Eq. 9
  *   phase   ph . x0 - ph_ref = 0                      (1)   x0[k] fixed (Sec. II, after Eq. 10:
@@ -93,7 +93,7 @@
  * them (opts.segment_starts, m x nx row-major: x_j = x(j T0 / m), e.g. samples of a computed
  * orbit; the only way into a strongly unstable orbit, whose unstable direction amplifies every
  * error of the integration from x_0 by up to its multiplier); the Hopf start uses the
- * guess of seed Eq. 13 at every t_j. Broyden's update acts on each block row's own columns
+ * guess of Dimitriadis 2008 Eq. 13 at every t_j. Broyden's update acts on each block row's own columns
  * (x_j, T, p: the -I blocks are exact). Branch switching works on the same unknowns (the
  * kernel of the block-cyclic Jacobian). Branch rows keep x_0 only. m = 1 is the single
  * shooting above, operation for operation.
@@ -886,7 +886,7 @@ wg_status wg_cont_lco_from_hopf(wg_system *s, const wg_hopf *h, double eps,
     st = err ? err->status : WG_ENOMEM;
     goto fail;
   }
-  /* The first cycle: seed Eq. 13, x(t) = x_H + eps (vr cos wt - vi sin wt), T = 2 pi / w, at
+  /* The first cycle: Dimitriadis 2008 Eq. 13, x(t) = x_H + eps (vr cos wt - vi sin wt), T = 2 pi / w, at
    * t = 0. Newton on (x0, T, p) with the Poincare phase row vi . (x0 - x_guess) = 0 (vi is
    * the guess's velocity direction at t = 0) and the amplitude row
    * vr . (x0 - x_H) = eps |vr|^2: a pseudo-arclength step of length eps from the Hopf point

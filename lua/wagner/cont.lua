@@ -1,4 +1,4 @@
---- wagner.cont: numerical continuation of equilibria and limit cycles (seed 000).
+--- wagner.cont: numerical continuation of equilibria and limit cycles (Dimitriadis 2008).
 --
 --   local hopf = wagner.cont.hopf(sys, { param = "U", near = 6.3 })
 --   local b = wagner.cont.lco(sys, hopf, { pmax = 2.6 * hopf.p })
@@ -85,7 +85,7 @@ function M.lco(sys, start, opts)
   return warn_undecided(core.cont.lco(sys, start, o), fn, opts)
 end
 
---- wagner.cont.inc(sys, start, opts): incremental numerical continuation (seed 000 Sec. III)
+--- wagner.cont.inc(sys, start, opts): incremental numerical continuation (Dimitriadis 2008, Sec. III)
 -- from an orbit {x0 =, T =} or a converged Trajectory; opts as for lco plus m (points per
 -- orbit, default 200) and r (the scale of the parameter, Sec. VI.B).
 function M.inc(sys, start, opts)

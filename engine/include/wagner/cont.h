@@ -1,4 +1,4 @@
-/* Numerical continuation (seed 000, Dimitriadis 2008, Secs. II-III): equilibria and their
+/* Numerical continuation (Dimitriadis 2008, Secs. II-III): equilibria and their
  * Hopf points, and limit cycles by shooting with pseudo-arclength continuation, step control
  * by contraction rate, Floquet stability and detection of the bifurcations of cycles.
  *
@@ -98,8 +98,8 @@ typedef struct wg_cont_opts {
   int natural;              /* 1: natural-parameter continuation (p stepped by ds) */
   int max_newton;           /* corrector iterations per step (default 8) */
   double newton_tol;        /* on the scaled correction norm (default 1e-9) */
-  double kappa;             /* target contraction rate of the corrector, seed Eqs. 18-19
-                               (default 0.1; the seed used 0.013) */
+  double kappa;             /* target contraction rate of the corrector, Dimitriadis 2008 Eqs. 18-19
+                               (default 0.1; Dimitriadis 2008 used 0.013) */
   double fac_min, fac_max;  /* bounds of the step change per step (default 0.5, 2) */
   int hold_after_reject;    /* 1 (default): a step that needed a rejected trial does not grow
                                the next step (0: the rule of Eqs. 18-19 alone, as before) */
@@ -107,7 +107,7 @@ typedef struct wg_cont_opts {
   int phase_index;          /* the state fixed by the phase condition x0[i] = its value at the
                                start (-1, default: the component of f(x0) largest in size,
                                i.e. x0[i]' != 0 so the section is transversal) */
-  int phase_integral;       /* 1: the integral phase condition (seed Eqs. 36-37) instead */
+  int phase_integral;       /* 1: the integral phase condition (Dimitriadis 2008 Eqs. 36-37) instead */
   wg_shoot_jac jac;         /* default WG_SHOOT_VARIATIONAL */
   int segments;             /* multiple shooting segments (default 1: single shooting); m > 1
                                solves phi(x_j, T/m) = x_{j+1 mod m} for all segment starts */
@@ -195,7 +195,7 @@ wg_status wg_hopf_locate(wg_system *s, int ip, const double *x, double p, double
 wg_status wg_cont_lco(wg_system *s, const double *x0, double T0, const wg_cont_opts *o,
                       wg_branch **out, wg_err *err);
 
-/* The same, started at a Hopf point with the critical-eigenvector guess of seed Eq. 13:
+/* The same, started at a Hopf point with the critical-eigenvector guess of Dimitriadis 2008 Eq. 13:
  * x(t) = x_H + eps (vr cos(omega t) - vi sin(omega t)), T = 2 pi / omega; eps > 0 is the
  * amplitude of the guess (0: automatic, 1e-3 max(1, |x_H|) / |v|). The first cycle solves the
  * shooting equations with p free, the phase row vi . (x0 - x_guess) = 0 and the amplitude row
@@ -255,7 +255,7 @@ wg_status wg_cont_pmap(wg_system *s, const double *x0, int k, double c, int dir,
                        const wg_cont_opts *o, wg_branch **out, wg_err *err);
 
 /* ---- incremental numerical continuation (inc.c) ---- */
-/* Incremental numerical continuation (INC) of periodic orbits, seed 000 Sec. III (Eqs. 22-46)
+/* Incremental numerical continuation (INC) of periodic orbits, Dimitriadis 2008, Sec. III (Eqs. 22-46)
  * with the scaled parameter of Sec. VI.B. The orbit is carried as m points x_j = x(j T / m),
  * j = 0 .. m-1, over one period; each step solves the forward-Euler discretisation of the
  * linearised periodic problem (Eqs. 27-38, natural; Eq. 39, pseudo-arclength) for the
@@ -279,7 +279,7 @@ typedef struct wg_inc_info {
   double div_integral;      /* Eq. 41: (T / m) sum_j trace A_j ~ integral of div f over a
                                period (< 0: Poincare's condition for stability holds) */
   double growth;            /* Eq. 45: |P eps| / |eps| with eps = 0.1 x_0 (< 1: stable by
-                               the seed's one-vector test) */
+                               Dimitriadis 2008's one-vector test) */
 } wg_inc_info;
 
 typedef struct wg_inc_opts {
