@@ -20,6 +20,35 @@ local function nf(with_jac)
 end
 
 describe("wagner.cont on a Hopf normal form", function()
+  it("continues the fixed point of the Poincare map on y = 0 with the closed-form radius, return time and multiplier", function()
+    local s = nf(false)
+    s:set("mu", 0.1)
+    local b = wg.cont.pmap(s, { param = "mu", x0 = { 0.3, 0 }, section = "y", pmax = 0.5, ds = 0.05,
+                                dsmax = 0.1, progress = false })
+    assert.is_true(#b >= 3)
+    assert.equal("EP", b:point(-1).label)
+    assert.is_true(math.abs(b:point(-1).p - 0.5) < 1e-14)
+    for k = 1, #b do
+      local p = b:point(k)
+      -- the cycle r = sqrt(mu) crosses y = 0 upwards at x = sqrt(mu), every pi (w = 2); the
+      -- map's multiplier is exp(-2 mu T) = exp(-2 pi mu), the trivial 1 beside it
+      assert.is_true(math.abs(p.x(1) - math.sqrt(p.p)) < 1e-8, k)
+      assert.is_true(math.abs(p.x(2)) < 1e-12, k)
+      assert.is_true(math.abs(p.T - math.pi) < 1e-8, k)
+      assert.is_true(math.abs(p.multipliers[2]:abs() - math.exp(-2 * math.pi * p.p)) < 1e-6, k)
+      assert.equal(true, p.stable)
+    end
+    -- the settled names: p with the parameter's own name, iterations (iters: the old name)
+    local p2 = b:point(2)
+    assert.equal(p2.p, p2.mu)
+    assert.is_true(math.type(p2.iterations) == "integer" and p2.iterations >= 1)
+    assert.equal(p2.iterations, p2.iters)
+    assert.equal(p2.iterations, b:column("iterations")[2])
+    local ok, msg = pcall(wg.cont.pmap, s, { param = "mu", x0 = { 0.3, 0 }, section = "z" })
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.cont.pmap", 1, true) and msg:find("'section'", 1, true), msg)
+  end)
+
   it("finds the equilibrium, continues it and locates the Hopf point", function()
     local s = nf(true)
     local x, it = wg.cont.equilibrium(s, { 0.1, -0.2 })
@@ -134,13 +163,13 @@ describe("wagner.cont on a Hopf normal form", function()
     for _, n in ipairs { 1, m } do
       s:set("mu", -0.1)
       local ok = pcall(wg.cont.lco, s, { x0 = { R, 0 }, T = 2 * math.pi },
-        { param = "mu", segments = n, max_steps = 1, max_newton = 20, progress = false })
+        { param = "mu", segments = n, max_steps = 1, max_iter = 20, progress = false })
       assert.is_false(ok, n)
     end
     -- from the given starts: the analytic cycles along the branch (segments = the rows)
     s:set("mu", -0.1)
     local b = wg.cont.lco(s, { T = T0, segments = segs },
-      { param = "mu", pmin = -0.15, pmax = -0.05, dsmax = 0.1, max_newton = 20, progress = false, warn = false })
+      { param = "mu", pmin = -0.15, pmax = -0.05, dsmax = 0.1, max_iter = 20, progress = false, warn = false })
     assert.is_true(#b >= 3)
     local p1 = b:point(1)
     assert.is_true(math.abs(p1.p + 0.1) < 1e-12)
@@ -156,12 +185,12 @@ describe("wagner.cont on a Hopf normal form", function()
     -- a list of states works too, with x0 (= the first row) and a matching segments option
     s:set("mu", -0.1)
     local c = wg.cont.lco(s, { x0 = rows[1], T = T0, segments = rows },
-      { param = "mu", segments = m, max_steps = 1, max_newton = 20, progress = false, warn = false })
+      { param = "mu", segments = m, max_steps = 1, max_iter = 20, progress = false, warn = false })
     assert.is_true(math.abs(c:point(1).amp.x - R) < 1e-10)
     -- bad segment starts: clear errors with the numbers
     local function bad(start, opts, msg)
       s:set("mu", -0.1)
-      local o = { param = "mu", max_steps = 1, max_newton = 20, progress = false }
+      local o = { param = "mu", max_steps = 1, max_iter = 20, progress = false }
       for k, v in pairs(opts) do o[k] = v end
       local ok, err = pcall(wg.cont.lco, s, start, o)
       assert.is_false(ok)

@@ -2,9 +2,14 @@
 local opts = [[Options (all optional except param where no Hopf point gives it): param (the continuation
 parameter's name), pmin, pmax (the branch ends, EP, where p leaves them), ds, dsmin, dsmax
 (pseudo-arclength steps in the scaled norm of docs/methods/continuation.md), dir (+1 or -1:
-the initial direction of p), max_steps (500), natural (true: natural-parameter continuation),
-max_newton (8), newton_tol (1e-9), kappa (the target contraction rate of the corrector, seed
-Eqs. 18-19), fac_min, fac_max (bounds of the step change per step), phase (the state fixed
+the initial direction of p), max_steps (500; 0 gives the corrected start alone, for every
+problem), natural (true: natural-parameter continuation), max_iter (8, the corrector's
+iterations per step; the old name max_newton still works, with a deprecation warning), tol
+(1e-9, on the scaled correction; old name newton_tol), kappa (the target contraction rate of
+the corrector, Dimitriadis 2008 Eqs. 18-19), fac_min, fac_max (bounds of the step change per step),
+hold_after_reject (true: a step that needed a rejected trial does not grow the next), amp_floor
+(0: a floor, in state units, for the amplitude that scales the states in the step norm of
+cycles), phase (the state fixed
 by the phase condition; default the one moving fastest at x0), phase_integral (true: the
 integral phase condition), jacobian ("variational" (default), "fd" or "broyden"), method,
 rtol, atol (the integrator of the flow: dop853, 1e-10, 1e-12), nsamples (samples per orbit
@@ -26,18 +31,26 @@ return {
 equilibrium (default 0), omega the frequency to look for (default: the complex pair with the
 largest real part). The system is left at h.p.]] },
   { name = "wagner.cont.lco", sig = "b = wagner.cont.lco(sys, start, {pmax =, ...})",
-    summary = "Continuation of limit cycles by shooting (seed 000 Sec. II): from a Hopf point, an orbit {x0 =, T =} (with segments = its segment starts for multiple shooting), a converged Trajectory, or a Branch to resume.",
-    text = "From a Hopf point the start is seed Eq. 13's eigenvector guess (eps = its amplitude). Floquet multipliers at every point; folds (LP), period doubling (PD), Neimark-Sacker (NS) and branch points (BP) are located and marked.\n"
+    summary = "Continuation of limit cycles by shooting (Dimitriadis 2008, Sec. II): from a Hopf point, an orbit {x0 =, T =} (with segments = its segment starts for multiple shooting), a converged Trajectory, or a Branch to resume.",
+    text = "From a Hopf point the start is Dimitriadis 2008 Eq. 13's eigenvector guess (eps = its amplitude). Floquet multipliers at every point; folds (LP), period doubling (PD), Neimark-Sacker (NS) and branch points (BP) are located and marked.\n"
       .. "Option segments = m (default 1) is multiple shooting: the period in m segments, the unknowns their starts. From an orbit {x0 =, T =} the segment starts are made by integrating x0, which fails for a strongly unstable orbit; give them as start = {T =, segments = X} instead (X an m x nx Matrix or a list of m states, row j the state at (j - 1) T / m; x0 optional, row 1; option segments defaults to m, another value is an error).\n" .. opts },
   { name = "wagner.cont.switch", sig = "b = wagner.cont.switch(sys, branch, k, {ds = 0.01, dir = 1, pmax =, ...})",
     summary = "Follows the branch that emanates from point k of an LCO branch: a branch point (BP, e.g. a symmetry-breaking pitchfork) or a period doubling (PD: the new branch has twice the period).",
     text = "The new direction is the unit vector of the two-dimensional kernel of the shooting Jacobian (over 2T at a PD) orthogonal to the old branch; the first point lies at distance ds (a fraction of the orbit's amplitude) along it, dir = -1 the other half-branch. param defaults to the branch's. Point 1 of the result is the BP or PD point, then the continuation as wagner.cont.lco (docs/methods/continuation-findings.md).\n" .. opts },
   { name = "wagner.cont.inc", sig = "b = wagner.cont.inc(sys, start, {param =, m = 200, r = 1, ds =, natural =, ...})",
-    summary = "Incremental numerical continuation (seed 000 Sec. III): the orbit at m points, one linear solve per step, no Newton iterations; first order in 1/m.",
+    summary = "Incremental numerical continuation (Dimitriadis 2008, Sec. III): the orbit at m points, one linear solve per step, no Newton iterations; first order in 1/m.",
     text = [[start is an orbit {x0 =, T =} or a converged Trajectory. r scales the parameter (Sec. VI.B:
 the continuation runs in p / r). Multipliers are the eigenvalues of the Euler product of the
 monodromy matrix, approximate (their trivial one is off by about 10/m on a Hopf normal form
 and 50/m on the Lee airfoil; mu_err_max defaults to 0.25).]] },
+  { name = "wagner.cont.pmap", sig = "b = wagner.cont.pmap(sys, {param =, x0 =, section =, value = 0, crossing = 1, tmax = 100, pmax =, ds =, ...})",
+    summary = "Natural-parameter continuation of the fixed points of a Poincare map: the section x_k = value (section = the state's name or number) crossed in direction crossing (+1: increasing), the return map by the system's integrator with event location.",
+    text = [[x0 is the guess (its section state is replaced by value); tmax bounds the return time. Each
+point's T is the return time, x the fixed point, multipliers the map's own (the eigenvalues of
+its Jacobian, by forward differences) and the trivial 1; stable when all but the trivial one
+lie inside the unit circle. Steps ds of the parameter itself under the step control of the
+other problems (dsmin, dsmax, kappa, fac_min, fac_max, max_iter, tol), pmin/pmax (the last
+point located on the bound), max_steps, method, rtol, atol. No special points other than EP.]] },
   { name = "wagner.cont.load", sig = "b = wagner.cont.load(path)", summary = "Reads a branch written by Branch:save (JSON) or Branch:csv (CSV); either can be resumed with wagner.cont.lco(sys, b, opts).", text = "" },
   { name = "wagner.cont.branch_from", sig = "b = wagner.cont.branch_from(t)", summary = "A Branch from its plain-table form (Branch:raw, Branch:json).", text = "" },
   { name = "wagner.cont.interrupted", sig = "b = wagner.cont.interrupted()", summary = "The branch of the last continuation stopped by Ctrl-C, or nil.", text = "" },
@@ -45,11 +58,11 @@ and 50/m on the Lee airfoil; mu_err_max defaults to 0.25).]] },
   { name = "Branch:__len", sig = "#b", summary = "The number of points.", text = "" },
   { name = "Branch:__tostring", sig = "print(b)", summary = "Kind, parameter, points, special points and statistics on one line.", text = "" },
   { name = "Branch:point", sig = "pt = b:point(k)",
-    summary = "Point k (negative counts from the end): p (and the parameter's name), T, freq, omega, x (the orbit's start or the equilibrium), max, min, amp (half peak-to-peak), absmax (max |x_i|) per state, multipliers or eigenvalues, mu_err, stable (true, false or \"undecided\"), iters, ds, label.",
+    summary = "Point k (negative counts from the end): p (and the parameter's name), T, freq, omega, x (the orbit's start or the equilibrium), max, min, amp (half peak-to-peak), absmax (max |x_i|) per state, multipliers or eigenvalues, mu_err, stable (true, false or \"undecided\"), iterations (the corrector's; the old name iters still reads, with a deprecation warning), ds, label.",
     text = "" },
   { name = "Branch:points", sig = "list = b:points()", summary = "Every point, as Branch:point gives them.", text = "" },
   { name = "Branch:special", sig = "list = b:special()", summary = "The labelled points (HB, LP, PD, NS, BP, EP, UZ).", text = "" },
-  { name = "Branch:column", sig = "list = b:column(name)", summary = "A column: the parameter (\"p\" or its name), T, freq, omega, stable, iters, ds, mu_err, label, or a state's amplitude (by name or number).", text = "" },
+  { name = "Branch:column", sig = "list = b:column(name)", summary = "A column: the parameter (\"p\" or its name), T, freq, omega, stable, iterations (or iters), ds, mu_err, label, or a state's amplitude (by name or number).", text = "" },
   { name = "Branch:info", sig = "t = b:info()", summary = "kind, param, nx, points, steps, rejected, newton_iterations, rhs_evals, flows, status, reason.", text = "" },
   { name = "Branch:names", sig = "list = b:names()", summary = "The state names.", text = "" },
   { name = "Branch:raw", sig = "t = b:raw()", summary = "The branch as plain tables (the form wagner.cont.branch_from reads).", text = "" },
