@@ -965,7 +965,6 @@ static const luaL_Reg mat_methods[] = {
     {"tolist", mat_tolist},   {"kron", mat_kron_method},       {NULL, NULL}};
 
 static const luaL_Reg mat_meta[] = {
-    {"__index", NULL}, /* the methods table, set below */
     {"__tostring", mat_tostring}, {"__call", mat_call}, {"__len", mat_len},
     {"__add", mat_add},           {"__sub", mat_sub_op}, {"__mul", mat_mul},
     {"__div", mat_div},           {"__unm", mat_unm},    {"__eq", mat_eq},
@@ -986,10 +985,5 @@ void wg_open_matrix(lua_State *L, int module) {
   lua_pushcclosure(L, mat_random, 1);
   lua_setfield(L, module, "random");
 
-  luaL_newmetatable(L, WG_MATRIX_MT);
-  luaL_setfuncs(L, mat_meta, 0);
-  luaL_newlib(L, mat_methods);
-  lua_pushvalue(L, -1);
-  lua_setfield(L, -3, "__index"); /* metatable.__index = methods */
-  lua_remove(L, -2);              /* leave the methods table on the stack */
+  wg_newtype(L, WG_MATRIX_MT, mat_methods, mat_meta); /* leaves the methods table */
 }

@@ -19,30 +19,6 @@
 #include "wagner/modal.h"
 #include "wagner/op4.h"
 
-/* {====================================================================== scratch owners */
-
-#define HOLDER_MT "wagner_scratch_holder" /* not "wagner.<Type>": no user-visible type */
-
-typedef struct holder {
-  void *p;
-  void (*fr)(void *);
-} holder;
-
-static int holder_gc(lua_State *L) {
-  holder *h = (holder *)luaL_checkudata(L, 1, HOLDER_MT);
-  if (h->p != NULL && h->fr != NULL) h->fr(h->p);
-  h->p = NULL;
-  return 0;
-}
-
-static holder *push_holder(lua_State *L, void (*fr)(void *)) {
-  holder *h = (holder *)lua_newuserdatauv(L, sizeof *h, 0);
-  h->p = NULL;
-  h->fr = fr;
-  luaL_setmetatable(L, HOLDER_MT);
-  return h;
-}
-
 static void free_mat(void *p) { wg_mat_free((wg_mat *)p); }
 static void free_op4(void *p) { wg_op4_free((wg_op4 *)p); }
 
@@ -499,7 +475,7 @@ static const char *push_path(lua_State *L, const char *dir, const char *name) {
 /* Reads a CSV file into a new (anchored) real Lua matrix. */
 static wg_mat *read_csv(ctx *c, const char *path, const char *what) {
   lua_State *L = c->L;
-  holder *h = push_holder(L, free_mat);
+  wg_box *h = wg_pushbox(L, free_mat);
   wg_err err;
   wg_err_clear(&err);
   wg_mat *T = wg_csv_read(path, &err);
@@ -507,8 +483,7 @@ static wg_mat *read_csv(ctx *c, const char *path, const char *what) {
   h->p = T;
   wg_mat *A = wg_pushcopy(L, T, c->fn);
   anchor_top(c);
-  h->fr(h->p);
-  h->p = NULL;
+  wg_box_free(h);
   lua_pop(L, 1); /* the holder */
   return A;
 }
@@ -737,7 +712,7 @@ static int l_from_csv(lua_State *L) {
 
 /* Reads an op4 file; pushes (1) name -> Matrix and (2) the list of headers. */
 static void push_op4(lua_State *L, const char *path, const char *fn) {
-  holder *h = push_holder(L, free_op4);
+  wg_box *h = wg_pushbox(L, free_op4);
   int hidx = lua_gettop(L);
   wg_err err;
   wg_err_clear(&err);
@@ -779,8 +754,7 @@ static void push_op4(lua_State *L, const char *path, const char *fn) {
     lua_rawseti(L, list, i + 1);
     lua_pop(L, 1); /* key */
   }
-  h->fr(h->p);
-  h->p = NULL;
+  wg_box_free(h);
   lua_remove(L, hidx);
 }
 
@@ -1088,7 +1062,7 @@ static int l_csv_read(lua_State *L) {
   static const char *const ropts[] = {"complex", NULL};
   wg_checkoptions(L, 2, fn, ropts);
   int cx = wg_optbool(L, 2, "complex", 0, fn);
-  holder *h = push_holder(L, free_mat);
+  wg_box *h = wg_pushbox(L, free_mat);
   wg_err err;
   wg_err_clear(&err);
   wg_mat *T = wg_csv_read(path, &err);
@@ -1103,8 +1077,7 @@ static int l_csv_read(lua_State *L) {
   } else {
     wg_pushcopy(L, T, fn);
   }
-  h->fr(h->p);
-  h->p = NULL;
+  wg_box_free(h);
   return 1;
 }
 
@@ -1128,10 +1101,6 @@ static int l_csv_write(lua_State *L) {
 
 void wg_open_modal(lua_State *L, int core) {
   core = lua_absindex(L, core);
-  luaL_newmetatable(L, HOLDER_MT);
-  lua_pushcfunction(L, holder_gc);
-  lua_setfield(L, -2, "__gc");
-  lua_pop(L, 1);
 
   /* every function gets wagner.mat.new as upvalue 1 (to convert tables of rows) */
   lua_getfield(L, core, "mat");

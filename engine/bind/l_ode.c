@@ -53,10 +53,7 @@ wg_traj *wg_push_trajectory(lua_State *L, int nx, int names, int n2, const char 
 }
 
 static wg_traj *checktraj(lua_State *L, int idx, const char *fn) {
-  l_Traj *t = (l_Traj *)luaL_testudata(L, idx, WG_TRAJ_MT);
-  if (t == NULL) wg_argerr(L, fn, idx, "wagner.Trajectory expected, got %s", luaL_typename(L, idx));
-  if (t->core == NULL) wg_argerr(L, fn, idx, "attempt to use a closed wagner.Trajectory");
-  return t->core;
+  return ((l_Traj *)wg_checkobj(L, idx, WG_TRAJ_MT, fn))->core;
 }
 
 static int traj_gc(lua_State *L) {
@@ -439,10 +436,7 @@ static int ode_gc(lua_State *L) {
 }
 
 static l_Ode *checkode(lua_State *L, int idx, const char *fn) {
-  l_Ode *o = (l_Ode *)luaL_testudata(L, idx, WG_ODE_MT);
-  if (o == NULL) wg_argerr(L, fn, idx, "wagner.Ode expected, got %s", luaL_typename(L, idx));
-  if (o->core == NULL) wg_argerr(L, fn, idx, "attempt to use a closed wagner.Ode");
-  return o;
+  return (l_Ode *)wg_checkobj(L, idx, WG_ODE_MT, fn);
 }
 
 /* makes the Ode userdata for the system at 1 and the options at 2; leaves it on the top */
@@ -640,28 +634,8 @@ static int ode_stats(lua_State *L) {
 
 /* {====================================================================== LCO, spectrum */
 
-/* a box for a C result, so a Lua error while converting it cannot leak it */
-typedef struct cbox {
-  wg_lco_result *lco;
-  wg_spectrum *sp;
-} cbox;
-
-static int cbox_gc(lua_State *L) {
-  cbox *b = (cbox *)lua_touserdata(L, 1);
-  wg_lco_result_free(b->lco);
-  wg_spectrum_free(b->sp);
-  b->lco = NULL;
-  b->sp = NULL;
-  return 0;
-}
-
-static cbox *newbox(lua_State *L) {
-  cbox *b = (cbox *)lua_newuserdatauv(L, sizeof *b, 0);
-  b->lco = NULL;
-  b->sp = NULL;
-  luaL_setmetatable(L, "wagner.ResultBox");
-  return b;
-}
+static void free_lco(void *p) { wg_lco_result_free((wg_lco_result *)p); }
+static void free_spectrum(void *p) { wg_spectrum_free((wg_spectrum *)p); }
 
 
 /* Trajectory:lco{t_skip = , state = , tol = , npeaks = , decay_tol = , poincare = true} */
@@ -711,11 +685,12 @@ static int traj_lco(lua_State *L) {
     o.events = ev;
     o.nevents = ne;
   }
-  cbox *b = newbox(L);
+  wg_box *b = wg_pushbox(L, free_lco);
   wg_err err;
-  if (wg_lco_analyze(tr->n, tr->t, tr->nx, tr->x, &o, &b->lco, &err) != WG_OK)
-    return wg_raise(L, fn, &err);
-  wg_lco_result *r = b->lco;
+  wg_lco_result *r = NULL;
+  wg_status st = wg_lco_analyze(tr->n, tr->t, tr->nx, tr->x, &o, &r, &err);
+  b->p = r;
+  if (st != WG_OK) return wg_raise(L, fn, &err);
   lua_getiuservalue(L, 1, TUV_NAMES);
   int names = lua_istable(L, -1) ? lua_gettop(L) : 0;
   lua_createtable(L, 0, 20);
@@ -797,12 +772,14 @@ static int traj_spectrum(lua_State *L) {
   spectrum_opts(L, 3, &o, fn);
   long k0 = 0;
   while (k0 < tr->n && tr->t[k0] < tskip) k0++;
-  cbox *b = newbox(L);
+  wg_box *b = wg_pushbox(L, free_spectrum);
   wg_err err;
-  if (wg_spectrum_compute(tr->n - k0, tr->t + k0, tr->x + k0 * tr->nx + i, tr->nx, &o, &b->sp,
-                          &err) != WG_OK)
-    return wg_raise(L, fn, &err);
-  push_spectrum(L, b->sp, fn);
+  wg_spectrum *sp = NULL;
+  wg_status st = wg_spectrum_compute(tr->n - k0, tr->t + k0, tr->x + k0 * tr->nx + i, tr->nx, &o,
+                                     &sp, &err);
+  b->p = sp;
+  if (st != WG_OK) return wg_raise(L, fn, &err);
+  push_spectrum(L, sp, fn);
   return 1;
 }
 
@@ -817,10 +794,13 @@ static int sig_spectrum(lua_State *L) {
   double *t = wg_checknumbers(L, 1, "t", &nt, fn);
   double *y = wg_checknumbers(L, 2, "y", &ny, fn);
   if (nt != ny) return wg_error(L, fn, "t and y must have the same length, got %d and %d", nt, ny);
-  cbox *b = newbox(L);
+  wg_box *b = wg_pushbox(L, free_spectrum);
   wg_err err;
-  if (wg_spectrum_compute(nt, t, y, 1, &o, &b->sp, &err) != WG_OK) return wg_raise(L, fn, &err);
-  push_spectrum(L, b->sp, fn);
+  wg_spectrum *sp = NULL;
+  wg_status st = wg_spectrum_compute(nt, t, y, 1, &o, &sp, &err);
+  b->p = sp;
+  if (st != WG_OK) return wg_raise(L, fn, &err);
+  push_spectrum(L, sp, fn);
   return 1;
 }
 
@@ -1065,29 +1045,6 @@ static const luaL_Reg ode_funcs[] = {{"solve", ode_solve}, {"new", ode_new},
                                      {"dde", ode_dde},     {"methods", ode_methods_list},
                                      {"interrupted", ode_interrupted}, {NULL, NULL}};
 
-static void newtype(lua_State *L, const char *mt, const luaL_Reg *methods, lua_CFunction gc,
-                    lua_CFunction tostr, lua_CFunction len, int core, const char *field) {
-  luaL_newmetatable(L, mt);
-  lua_pushcfunction(L, gc);
-  lua_setfield(L, -2, "__gc");
-  lua_pushcfunction(L, gc);
-  lua_setfield(L, -2, "__close");
-  if (tostr) {
-    lua_pushcfunction(L, tostr);
-    lua_setfield(L, -2, "__tostring");
-  }
-  if (len) {
-    lua_pushcfunction(L, len);
-    lua_setfield(L, -2, "__len");
-  }
-  lua_newtable(L);
-  luaL_setfuncs(L, methods, 0);
-  lua_pushvalue(L, -1);
-  lua_setfield(L, -3, "__index");
-  lua_setfield(L, core, field);
-  lua_pop(L, 1);
-}
-
 static int ode_tostring(lua_State *L) {
   l_Ode *o = (l_Ode *)luaL_checkudata(L, 1, WG_ODE_MT);
   if (o->core == NULL) lua_pushstring(L, "wagner.Ode (closed)");
@@ -1097,14 +1054,16 @@ static int ode_tostring(lua_State *L) {
 
 void wg_open_ode(lua_State *L, int core) {
   core = lua_absindex(L, core);
-  newtype(L, WG_TRAJ_MT, traj_methods, traj_gc, traj_tostring, traj_len, core, "Trajectory");
-  newtype(L, WG_ODE_MT, ode_obj_methods, ode_gc, ode_tostring, NULL, core, "Ode");
+  const luaL_Reg traj_meta[] = {{"__gc", traj_gc}, {"__close", traj_gc},
+                                 {"__tostring", traj_tostring}, {"__len", traj_len}, {NULL, NULL}};
+  const luaL_Reg ode_meta[] = {{"__gc", ode_gc}, {"__close", ode_gc},
+                                {"__tostring", ode_tostring}, {NULL, NULL}};
+  wg_newtype(L, WG_TRAJ_MT, traj_methods, traj_meta);
+  lua_setfield(L, core, "Trajectory");
+  wg_newtype(L, WG_ODE_MT, ode_obj_methods, ode_meta);
+  lua_setfield(L, core, "Ode");
   luaL_newlib(L, ode_funcs);
   lua_setfield(L, core, "ode");
-  luaL_newmetatable(L, "wagner.ResultBox");
-  lua_pushcfunction(L, cbox_gc);
-  lua_setfield(L, -2, "__gc");
-  lua_pop(L, 1);
   lua_createtable(L, 0, 2);
   lua_pushcfunction(L, sig_spectrum);
   lua_setfield(L, -2, "spectrum");

@@ -14,10 +14,7 @@ typedef struct l_RFA {
 } l_RFA;
 
 static wg_rfa *checkrfa(lua_State *L, int idx, const char *fn) {
-  l_RFA *p = (l_RFA *)luaL_testudata(L, idx, WG_RFA_MT);
-  if (p == NULL) wg_argerr(L, fn, idx, "wagner.RFA expected, got %s", luaL_typename(L, idx));
-  if (p->core == NULL) wg_argerr(L, fn, idx, "attempt to use a closed wagner.RFA");
-  return p->core;
+  return ((l_RFA *)wg_checkobj(L, idx, WG_RFA_MT, fn))->core;
 }
 
 static int rfa_gc(lua_State *L) {
@@ -252,18 +249,12 @@ static const luaL_Reg rfa_methods[] = {
     {NULL, NULL}};
 
 static const luaL_Reg rfa_meta[] = {
-    {"__index", NULL}, {"__gc", rfa_gc}, {"__close", rfa_gc}, {"__tostring", rfa_tostring},
-    {NULL, NULL}};
+    {"__gc", rfa_gc}, {"__close", rfa_gc}, {"__tostring", rfa_tostring}, {NULL, NULL}};
 
 void wg_open_rfa(lua_State *L, int core) {
   core = lua_absindex(L, core);
-  luaL_newmetatable(L, WG_RFA_MT);
-  luaL_setfuncs(L, rfa_meta, 0);
-  luaL_newlib(L, rfa_methods);
-  lua_pushvalue(L, -1);
-  lua_setfield(L, -3, "__index");
+  wg_newtype(L, WG_RFA_MT, rfa_methods, rfa_meta);
   lua_setfield(L, core, "RFA");
-  lua_pop(L, 1);
   lua_newtable(L);
   lua_pushcfunction(L, rfa_fit);
   lua_setfield(L, -2, "fit");

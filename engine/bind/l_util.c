@@ -2,6 +2,7 @@
 #include "l_util.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -436,3 +437,62 @@ void wg_push_perstate(lua_State *L, const double *v, int n, int names) {
     }
   }
 }
+
+/* {====================================================================== userdata types */
+
+void wg_newtype(lua_State *L, const char *name, const luaL_Reg *methods, const luaL_Reg *meta) {
+  luaL_newmetatable(L, name);
+  if (meta != NULL) luaL_setfuncs(L, meta, 0);
+  lua_newtable(L);
+  if (methods != NULL) luaL_setfuncs(L, methods, 0);
+  if (lua_getfield(L, -2, "__index") == LUA_TNIL || lua_isboolean(L, -1)) {
+    lua_pop(L, 1);
+    lua_pushvalue(L, -1);
+    lua_setfield(L, -3, "__index");
+  } else {
+    lua_pop(L, 1);
+  }
+  lua_remove(L, -2); /* the metatable stays in the registry */
+}
+
+void *wg_checkobj(lua_State *L, int idx, const char *name, const char *fname) {
+  void *ud = luaL_testudata(L, idx, name);
+  if (ud == NULL) wg_argerr(L, fname, idx, "%s expected, got %s", name, typename_at(L, idx));
+  if (WG_OBJ(ud) == NULL) wg_argerr(L, fname, idx, "attempt to use a closed %s", name);
+  return ud;
+}
+
+#define WG_BOX_MT "wagner_box" /* not "wagner.<Type>": no user-visible type */
+
+static int box_gc(lua_State *L) {
+  wg_box_free((wg_box *)luaL_checkudata(L, 1, WG_BOX_MT));
+  return 0;
+}
+
+void wg_box_free(wg_box *b) {
+  if (b->p != NULL && b->fr != NULL) b->fr(b->p);
+  b->p = NULL;
+}
+
+wg_box *wg_pushbox(lua_State *L, void (*fr)(void *)) {
+  wg_box *b = (wg_box *)lua_newuserdatauv(L, sizeof *b, 0);
+  b->p = NULL;
+  b->fr = fr;
+  if (luaL_newmetatable(L, WG_BOX_MT)) {
+    lua_pushcfunction(L, box_gc);
+    lua_setfield(L, -2, "__gc");
+    lua_pushcfunction(L, box_gc);
+    lua_setfield(L, -2, "__close");
+  }
+  lua_setmetatable(L, -2);
+  return b;
+}
+
+void *wg_pushscratch(lua_State *L, size_t bytes, const char *fname) {
+  wg_box *b = wg_pushbox(L, free);
+  b->p = calloc(bytes > 0 ? bytes : 1, 1);
+  if (b->p == NULL) wg_error(L, fname, "out of memory (%zu bytes of scratch)", bytes);
+  return b->p;
+}
+
+/* }====================================================================== */

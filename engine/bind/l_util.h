@@ -92,6 +92,32 @@ double wg_optnumber(lua_State *L, int idx, const char *key, double def, const ch
 /* opt.key as integer (absent -> def). */
 lua_Integer wg_optinteger(lua_State *L, int idx, const char *key, lua_Integer def, const char *fname);
 
+/* ---- userdata types and scratch ------------------------------------------------------------ */
+
+/* Registers the userdata type `name` ("wagner.<Type>") the way liolib builds file handles:
+ * luaL_newmetatable, the metamethods `meta` (may be NULL), and a methods table (`methods`, may
+ * be NULL) as __index unless `meta` sets its own __index. Leaves the methods table on the stack
+ * (for core.<Type>). */
+void wg_newtype(lua_State *L, const char *name, const luaL_Reg *methods, const luaL_Reg *meta);
+/* The userdata of type `name` at idx (luaL_testudata), refusing anything else ("<name>
+ * expected, got <type>") and a released object ("attempt to use a closed <name>"). A type
+ * checked this way starts with a pointer to the C object it owns, NULL once released. */
+void *wg_checkobj(lua_State *L, int idx, const char *name, const char *fname);
+/* The owned-object pointer of a userdata checked by wg_checkobj (NULL when released). */
+#define WG_OBJ(ud) (*(void **)(ud))
+
+/* One scratch box, like lauxlib's: a userdata owning a malloc'd C object (freed by `fr` in
+ * __gc and __close), so a Lua error while C holds the object cannot leak it. Push the box first,
+ * then let the C call fill box->p; wg_box_free frees it early (safe twice). */
+typedef struct wg_box {
+  void *p;
+  void (*fr)(void *);
+} wg_box;
+wg_box *wg_pushbox(lua_State *L, void (*fr)(void *));
+void wg_box_free(wg_box *b);
+/* Pushes a box holding `bytes` of zeroed malloc'd memory and returns it (raises on no memory). */
+void *wg_pushscratch(lua_State *L, size_t bytes, const char *fname);
+
 /* ---- progress on a terminal --------------------------------------------------------------- */
 
 /* A progress line on stderr for long C computations: nothing during the first half second,
