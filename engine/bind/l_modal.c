@@ -1,12 +1,17 @@
 /* Lua binding of modal models (wagner/modal.h) and of matrix files (wagner/op4.h,
- * wagner/csvmat.h): wagner.model.modal / from_csv / from_op4 / modal_table, wagner.io.op4.*,
- * wagner.io.csv.*.
+ * wagner/csvmat.h): check, convert, register.
  *
- * Every constructor parses and checks its Lua arguments first, keeping every matrix it makes
- * alive in an anchor table on the stack and every C array in a userdata, then creates the
- * wagner.Model and only then builds the C model (which allocates and never calls Lua). File
- * readers return malloc'd results; these are owned by a scratch userdata with a __gc from the
- * moment they exist, so a Lua error while they are copied out cannot leak them. */
+ * The layout policy (which matrices make a modal model, how per-Mach and per-k tables are laid
+ * out in a matrix, a list or a file, Mach-keyed tables and their sorting, the defaults) lives in
+ * lua/wagner/modal_io.lua, which builds wagner.model.modal / from_csv / from_op4 and
+ * wagner.io.op4.write on the two primitives here:
+ *
+ *   core.modal_raw.build(spec, fname)               the model from a spec in canonical form
+ *   core.modal_raw.op4_write(path, names, mats, storage, single, exponent)
+ *
+ * and the readers and writers core.io.op4.read, core.io.csv.read / write and
+ * core.model.modal_table. Strings and matrices kept while C runs are read with raw gets from
+ * plain tables on the stack (which anchor them), never from values a metamethod handed back. */
 #include "l_modal.h"
 
 #include <math.h>
@@ -22,688 +27,155 @@
 static void free_mat(void *p) { wg_mat_free((wg_mat *)p); }
 static void free_op4(void *p) { wg_op4_free((wg_op4 *)p); }
 
-/* }====================================================================== */
+/* {====================================================================== canonical spec */
 
-/* {====================================================================== argument context */
-
-typedef struct ctx {
-  lua_State *L;
-  const char *fn;
-  int opts;   /* the options table */
-  int anchor; /* a table keeping converted matrices and scratch arrays alive */
-  int nanchor;
-} ctx;
-
-static void ctx_init(ctx *c, lua_State *L, const char *fn, int opts) {
-  c->L = L;
-  c->fn = fn;
-  c->opts = lua_absindex(L, opts);
-  lua_newtable(L);
-  c->anchor = lua_gettop(L);
-  c->nanchor = 0;
+/* spec[key] raw-read and pushed; its type returned. */
+static int field(lua_State *L, int t, const char *key) {
+  lua_pushstring(L, key);
+  return lua_rawget(L, t);
 }
 
-/* Pops the value on top into the anchor table. */
-static void anchor_top(ctx *c) { lua_rawseti(c->L, c->anchor, ++c->nanchor); }
-
-/* Scratch memory owned by Lua (anchored). */
-static void *scratch(ctx *c, size_t bytes) {
-  void *p = lua_newuserdatauv(c->L, bytes > 0 ? bytes : 1, 0);
-  anchor_top(c);
-  return p;
-}
-
-/* The matrix at idx (a wagner.Matrix, or a table of rows converted by wagner.mat.new, the
- * upvalue 1 of every function here), anchored. */
-static wg_mat *get_matrix(ctx *c, int idx, const char *what) {
-  lua_State *L = c->L;
-  idx = lua_absindex(L, idx);
-  wg_mat *A = wg_testmat(L, idx);
-  if (A != NULL) return A; /* kept alive by the table it came from */
-  if (!lua_istable(L, idx))
-    wg_error(L, c->fn, "%s must be a wagner.Matrix or a table of rows, got %s", what,
-             luaL_typename(L, idx));
-  lua_pushvalue(L, lua_upvalueindex(1));
-  lua_pushvalue(L, idx);
-  if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
-    const char *msg = lua_tostring(L, -1);
-    if (msg == NULL) msg = "not a matrix";
-    const char *p = strstr(msg, "bad argument #1: ");
-    if (p != NULL) msg = p + strlen("bad argument #1: ");
-    wg_error(L, c->fn, "%s: %s", what, msg);
-  }
-  A = wg_checkmat(L, -1, c->fn);
-  anchor_top(c);
+static const wg_mat *spec_mat(lua_State *L, int t, const char *key, int optional, const char *fn) {
+  field(L, t, key);
+  wg_mat *A = wg_testmat(L, -1);
+  if (A == NULL && !(optional && lua_isnil(L, -1)))
+    wg_error(L, fn, "%s must be a wagner.Matrix, got %s", key, luaL_typename(L, -1));
+  lua_pop(L, 1); /* still referenced by the spec table */
   return A;
 }
 
-/* 1 if idx holds a matrix or a table of rows (a table whose first element is a table whose
- * first element is a number). */
-static int is_matrixlike(lua_State *L, int idx) {
-  if (wg_testmat(L, idx) != NULL) return 1;
-  if (!lua_istable(L, idx)) return 0;
-  idx = lua_absindex(L, idx);
-  int r = 0;
-  lua_geti(L, idx, 1);
-  if (lua_istable(L, -1)) {
-    lua_geti(L, -1, 1);
-    r = wg_isscalar(L, -1);
+/* A list of numbers spec[key] (absent: NULL, count 0) as scratch pushed on the stack. */
+static const double *spec_numbers(lua_State *L, int t, const char *key, int *count, const char *fn) {
+  if (field(L, t, key) == LUA_TNIL) {
     lua_pop(L, 1);
+    *count = 0;
+    return NULL;
   }
-  lua_pop(L, 1);
-  return r;
-}
-
-/* 1 if idx holds a list whose first element is matrix-like. */
-static int is_matrixlist(lua_State *L, int idx) {
-  if (!lua_istable(L, idx) || is_matrixlike(L, idx)) return 0;
-  idx = lua_absindex(L, idx);
-  lua_geti(L, idx, 1);
-  int r = is_matrixlike(L, -1);
-  lua_pop(L, 1);
-  return r;
-}
-
-/* 1 if the table at idx is a sequence (keys exactly 1..#t). */
-static int is_sequence(lua_State *L, int idx) {
-  idx = lua_absindex(L, idx);
-  lua_Integer len = (lua_Integer)lua_rawlen(L, idx), count = 0;
-  lua_pushnil(L);
-  while (lua_next(L, idx) != 0) {
-    lua_pop(L, 1);
-    if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 1 || lua_tointeger(L, -1) > len) {
-      lua_pop(L, 1);
-      return 0;
-    }
-    count++;
-  }
-  return count == len;
-}
-
-/* Numbers from a number, a list of numbers or a vector matrix at idx, into anchored scratch. */
-static double *get_numbers(ctx *c, int idx, const char *what, int *count) {
-  lua_State *L = c->L;
-  idx = lua_absindex(L, idx);
-  if (lua_type(L, idx) == LUA_TNUMBER) {
-    double *x = (double *)scratch(c, sizeof(double));
-    x[0] = lua_tonumber(L, idx);
-    *count = 1;
-    return x;
-  }
-  wg_mat *A = wg_testmat(L, idx);
-  if (A != NULL) {
-    if (A->m != 1 && A->n != 1)
-      wg_error(L, c->fn, "%s must be a vector, got a %dx%d matrix", what, A->m, A->n);
-    if (A->kind != WG_REAL) wg_error(L, c->fn, "%s must be real", what);
-    int n = (int)wg_mat_numel(A);
-    double *x = (double *)scratch(c, (size_t)n * sizeof(double));
-    memcpy(x, A->data, (size_t)n * sizeof(double));
-    *count = n;
-    return x;
-  }
-  if (!lua_istable(L, idx))
-    wg_error(L, c->fn, "%s must be a number, a list of numbers or a vector, got %s", what,
-             luaL_typename(L, idx));
-  lua_Integer n = luaL_len(L, idx);
-  if (n < 1 || n > 10000000) wg_error(L, c->fn, "%s must not be empty", what);
-  double *x = (double *)scratch(c, (size_t)n * sizeof(double));
-  for (lua_Integer i = 1; i <= n; i++) {
-    if (lua_geti(L, idx, i) != LUA_TNUMBER)
-      wg_error(L, c->fn, "%s[%lld] must be a number, got %s", what, (long long)i,
-               luaL_typename(L, -1));
-    x[i - 1] = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-  }
-  *count = (int)n;
+  double *x = wg_checknumbers(L, -1, key, count, fn);
+  lua_remove(L, -2); /* the list; the numbers' userdata stays */
   return x;
 }
 
-/* opts.key as a string among `choices` (NULL-terminated); returns its index, or def if absent. */
-static int get_choice(ctx *c, const char *key, const char *const choices[], int def) {
-  lua_State *L = c->L;
-  int t = lua_getfield(L, c->opts, key);
-  if (t == LUA_TNIL) {
+static double spec_number(lua_State *L, int t, const char *key, double def, const char *fn) {
+  int ty = field(L, t, key);
+  if (ty != LUA_TNIL && ty != LUA_TNUMBER)
+    wg_error(L, fn, "%s must be a number, got %s", key, luaL_typename(L, -1));
+  double v = ty == LUA_TNIL ? def : lua_tonumber(L, -1);
+  lua_pop(L, 1);
+  return v;
+}
+
+/* spec[key] among choices (NULL-terminated; absent: 0). */
+static int spec_choice(lua_State *L, int t, const char *key, const char *const ch[], const char *fn) {
+  if (field(L, t, key) == LUA_TNIL) {
     lua_pop(L, 1);
-    return def;
+    return 0;
   }
   const char *s = lua_tostring(L, -1);
-  if (t == LUA_TSTRING)
-    for (int i = 0; choices[i] != NULL; i++)
-      if (strcmp(s, choices[i]) == 0) {
-        lua_pop(L, 1);
-        return i;
-      }
-  char list[160] = "";
-  for (int i = 0; choices[i] != NULL; i++) {
-    strncat(list, i ? ", \"" : "\"", sizeof list - strlen(list) - 1);
-    strncat(list, choices[i], sizeof list - strlen(list) - 1);
-    strncat(list, "\"", sizeof list - strlen(list) - 1);
-  }
-  return wg_error(L, c->fn, "%s must be one of %s, got %s%s%s", key, list,
-                  t == LUA_TSTRING ? "\"" : "", t == LUA_TSTRING ? s : luaL_typename(L, -1),
-                  t == LUA_TSTRING ? "\"" : "");
+  for (int i = 0; s != NULL && ch[i] != NULL; i++)
+    if (strcmp(s, ch[i]) == 0) {
+      lua_pop(L, 1);
+      return i;
+    }
+  return wg_error(L, fn, "%s: unknown choice %s", key, s != NULL ? s : luaL_typename(L, -1));
 }
 
-/* }====================================================================== */
-
-/* {====================================================================== shared options */
-
-/* The options every constructor takes besides the matrices and the table: g, zeta, bref,
- * interpolation, mach_interpolation, extrapolate, names, symmetry_tol. zeta may already be in
- * s (from a file). n is the model size. */
-static void parse_common(ctx *c, wg_modal_spec *s, int n, int bref_required) {
-  lua_State *L = c->L;
-  const char *fn = c->fn;
-  s->g = wg_optnumber(L, c->opts, "g", 0.0, fn);
-  if (lua_getfield(L, c->opts, "bref") == LUA_TNIL) {
-    if (bref_required)
-      wg_error(L, fn, "bref (the reference semi-chord of the reduced frequency, m) is required");
-  } else {
-    if (!lua_isnumber(L, -1))
-      wg_error(L, fn, "bref must be a number, got %s", luaL_typename(L, -1));
-    s->bref = lua_tonumber(L, -1);
-  }
-  lua_pop(L, 1);
-  if (s->zeta == NULL && lua_getfield(L, c->opts, "zeta") != LUA_TNIL) {
-    int nz;
-    s->zeta = get_numbers(c, -1, "zeta", &nz);
-    if (nz != n) wg_error(L, fn, "zeta has %d damping ratios, but the model has %d modes", nz, n);
-    lua_pop(L, 1);
-  } else if (s->zeta == NULL) {
-    lua_pop(L, 1);
-  }
+/* core.modal_raw.build(spec, fname): spec = {M, K, B?, zeta?, g, bref, k, mach, Q = {{A, i0,
+ * j0}, ...} (nmach * nk blocks, Mach-major, 0-based offsets), interpolation, mach_interpolation,
+ * extrapolate, symmetry_tol, names?}, every table plain (built by modal_io.lua). */
+static int l_build(lua_State *L) {
+  luaL_checktype(L, 1, LUA_TTABLE);
+  const char *fn = luaL_checkstring(L, 2);
+  wg_modal_spec s;
+  wg_modal_spec_init(&s);
+  s.M = spec_mat(L, 1, "M", 0, fn);
+  s.K = spec_mat(L, 1, "K", 0, fn);
+  s.B = spec_mat(L, 1, "B", 1, fn);
+  int nz = 0, n = s.M->m;
+  s.zeta = spec_numbers(L, 1, "zeta", &nz, fn);
+  if (s.zeta != NULL && nz != n)
+    return wg_error(L, fn, "zeta has %d damping ratios, but the model has %d modes", nz, n);
+  s.k = spec_numbers(L, 1, "k", &s.nk, fn);
+  s.mach = spec_numbers(L, 1, "mach", &s.nmach, fn);
+  s.g = spec_number(L, 1, "g", 0.0, fn);
+  s.bref = spec_number(L, 1, "bref", s.bref, fn);
+  s.sym_tol = spec_number(L, 1, "symmetry_tol", 1e-6, fn);
   static const char *const interp[] = {"spline", "linear", NULL};
   static const char *const minterp[] = {"linear", "nearest", NULL};
-  s->interp = get_choice(c, "interpolation", interp, 0) == 0 ? WG_MODAL_SPLINE : WG_MODAL_LINEAR;
-  s->mach_interp = get_choice(c, "mach_interpolation", minterp, 0) == 0 ? WG_MODAL_MACH_LINEAR
-                                                                        : WG_MODAL_MACH_NEAREST;
-  s->extrapolate = wg_optbool(L, c->opts, "extrapolate", 0, fn);
-  s->sym_tol = wg_optnumber(L, c->opts, "symmetry_tol", 1e-6, fn);
-  if (!(s->sym_tol > 0.0) || !(s->sym_tol < 1.0))
-    wg_error(L, fn, "symmetry_tol must be in (0, 1), got %g", s->sym_tol);
-  if (lua_getfield(L, c->opts, "names") != LUA_TNIL) {
-    int t = lua_gettop(L);
-    if (!lua_istable(L, t))
-      wg_error(L, fn, "names must be a list of strings, got %s", luaL_typename(L, t));
-    if ((int)luaL_len(L, t) != n)
-      wg_error(L, fn, "names has %d entries, but the model has %d modes", (int)luaL_len(L, t), n);
-    const char **nm = (const char **)scratch(c, (size_t)n * sizeof(char *));
+  s.interp = spec_choice(L, 1, "interpolation", interp, fn) == 0 ? WG_MODAL_SPLINE : WG_MODAL_LINEAR;
+  s.mach_interp = spec_choice(L, 1, "mach_interpolation", minterp, fn) == 0
+                      ? WG_MODAL_MACH_LINEAR
+                      : WG_MODAL_MACH_NEAREST;
+  field(L, 1, "extrapolate");
+  s.extrapolate = lua_toboolean(L, -1);
+  lua_pop(L, 1);
+  if (field(L, 1, "names") == LUA_TTABLE) {
+    int t = lua_gettop(L); /* stays on the stack: it anchors the strings */
+    if ((int)lua_rawlen(L, t) != n)
+      return wg_error(L, fn, "names has %d entries, but the model has %d modes", (int)lua_rawlen(L, t), n);
+    const char **nm = (const char **)wg_pushscratch(L, (size_t)n * sizeof *nm, fn);
     for (int i = 0; i < n; i++) {
-      if (lua_geti(L, t, i + 1) != LUA_TSTRING)
-        wg_error(L, fn, "names[%d] must be a string, got %s", i + 1, luaL_typename(L, -1));
-      nm[i] = lua_tostring(L, -1); /* kept alive by the names table */
+      if (lua_rawgeti(L, t, i + 1) != LUA_TSTRING)
+        return wg_error(L, fn, "names[%d] must be a string, got %s", i + 1, luaL_typename(L, -1));
+      nm[i] = lua_tostring(L, -1);
       lua_pop(L, 1);
     }
-    s->names = nm;
+    s.names = nm;
   }
-  lua_pop(L, 1);
-}
-
-/* Builds the model from a complete spec: creates the wagner.Model first, then the C model. */
-static int finish(ctx *c, const wg_modal_spec *s) {
-  l_Model *p = wg_newmodel(c->L);
+  if (field(L, 1, "Q") != LUA_TTABLE) return wg_error(L, fn, "Q must be a list of blocks");
+  int q = lua_gettop(L);
+  int total = s.nk * s.nmach;
+  if (s.nk < 1 || s.nmach < 1 || (int)lua_rawlen(L, q) != total)
+    return wg_error(L, fn, "Q has %d blocks, expected %d (%d Mach numbers x %d k)",
+                    (int)lua_rawlen(L, q), total, s.nmach, s.nk);
+  wg_modal_block *blocks = (wg_modal_block *)wg_pushscratch(L, (size_t)total * sizeof *blocks, fn);
+  for (int b = 0; b < total; b++) {
+    lua_rawgeti(L, q, b + 1);
+    int e = lua_gettop(L);
+    if (!lua_istable(L, e)) return wg_error(L, fn, "Q[%d] must be a block {A, i0, j0}", b + 1);
+    lua_rawgeti(L, e, 1);
+    blocks[b].A = wg_testmat(L, -1);
+    lua_rawgeti(L, e, 2);
+    lua_rawgeti(L, e, 3);
+    blocks[b].i0 = (int)lua_tointeger(L, -2);
+    blocks[b].j0 = (int)lua_tointeger(L, -1);
+    if (blocks[b].A == NULL) return wg_error(L, fn, "Q[%d] must be a block {A, i0, j0}", b + 1);
+    lua_settop(L, e - 1); /* the matrix stays referenced by Q */
+  }
+  s.Q = blocks;
+  l_Model *p = wg_newmodel(L);
   wg_err err;
   wg_err_clear(&err);
-  wg_model *m = wg_modal_new(s, &err);
-  if (m == NULL) return wg_raise(c->L, c->fn, &err);
+  wg_model *m = wg_modal_new(&s, &err);
+  if (m == NULL) return wg_raise(L, fn, &err);
   p->core = m;
   return 1;
 }
 
-/* Blocks of A for `count` tables of n x n side by side (n x n*count) or stacked (n*count x n),
- * into out[index(t)] for t = 0..count-1, where index maps the position in A to the table. */
-typedef struct blockmap {
-  int nk, nmach, first; /* first: the table index of position 0 when mapping a sub-range */
-  int korder;           /* 0: positions run over k for each Mach; 1: over Mach for each k */
-} blockmap;
-
-static int map_index(const blockmap *bm, int t) {
-  t += bm->first;
-  if (!bm->korder) return t;
-  int ik = t / bm->nmach, im = t % bm->nmach;
-  return im * bm->nk + ik;
-}
-
-static void split_blocks(ctx *c, const wg_mat *A, int n, int count, const blockmap *bm,
-                         wg_modal_block *out, const char *what) {
-  int side = A->m == n && A->n == n * count, stack = A->m == n * count && A->n == n;
-  if (!side && !stack)
-    wg_error(c->L, c->fn,
-             "%s is %dx%d, but %d tables of %dx%d need %dx%d (side by side) or %dx%d (stacked)",
-             what, A->m, A->n, count, n, n, n, n * count, n * count, n);
-  for (int t = 0; t < count; t++) {
-    wg_modal_block *b = &out[map_index(bm, t)];
-    b->A = A;
-    b->i0 = side ? 0 : t * n;
-    b->j0 = side ? t * n : 0;
+/* core.modal_raw.op4_write(path, names, mats, storage, single, exponent): plain lists of names
+ * and matrices in file order; storage 0..2 (dense, strings, bigmat); exponent "E" or "D". */
+static int l_op4_write_raw(lua_State *L) {
+  const char *fn = "wagner.io.op4.write";
+  const char *path = luaL_checkstring(L, 1);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  luaL_checktype(L, 3, LUA_TTABLE);
+  wg_op4_wopts o = {(wg_op4_storage)luaL_checkinteger(L, 4), lua_toboolean(L, 5),
+                    *luaL_checkstring(L, 6) == 'D' ? 'D' : 'E'};
+  int count = (int)lua_rawlen(L, 2);
+  if (count < 1 || (int)lua_rawlen(L, 3) != count) return wg_error(L, fn, "no matrix to write");
+  const char **names = (const char **)wg_pushscratch(L, (size_t)count * sizeof *names, fn);
+  const wg_mat **mats = (const wg_mat **)wg_pushscratch(L, (size_t)count * sizeof *mats, fn);
+  for (int i = 0; i < count; i++) {
+    if (lua_rawgeti(L, 2, i + 1) != LUA_TSTRING) return wg_error(L, fn, "names[%d] must be a string", i + 1);
+    names[i] = lua_tostring(L, -1); /* anchored by the names list */
+    lua_rawgeti(L, 3, i + 1);
+    mats[i] = wg_checkmat(L, -1, fn);
+    lua_pop(L, 2);
   }
-}
-
-/* }====================================================================== */
-
-/* {====================================================================== wagner.model.modal */
-
-static const char *const modal_options[] = {"M",
-                                            "B",
-                                            "K",
-                                            "g",
-                                            "zeta",
-                                            "bref",
-                                            "k",
-                                            "Q",
-                                            "mach",
-                                            "interpolation",
-                                            "mach_interpolation",
-                                            "extrapolate",
-                                            "names",
-                                            "symmetry_tol",
-                                            NULL};
-
-/* Fills the Q blocks of one Mach (table index im) from the value at idx: a stacked matrix or a
- * list of nk matrices. */
-static void q_for_mach(ctx *c, int idx, int n, int nk, int nmach, int im, wg_modal_block *blocks,
-                       const char *what) {
-  lua_State *L = c->L;
-  idx = lua_absindex(L, idx);
-  blockmap bm = {nk, nmach, im * nk, 0};
-  if (is_matrixlike(L, idx)) {
-    wg_mat *A = get_matrix(c, idx, what);
-    split_blocks(c, A, n, nk, &bm, blocks, what);
-    return;
-  }
-  if (!lua_istable(L, idx))
-    wg_error(L, c->fn, "%s must be a list of %d matrices (one per k) or a matrix, got %s", what, nk,
-             luaL_typename(L, idx));
-  int len = (int)luaL_len(L, idx);
-  if (len != nk)
-    wg_error(L, c->fn, "%s has %d matrices, but there are %d reduced frequencies k", what, len, nk);
-  for (int ik = 0; ik < nk; ik++) {
-    char w[96];
-    snprintf(w, sizeof w, "%s[%d]", what, ik + 1);
-    lua_geti(L, idx, ik + 1);
-    wg_mat *A = get_matrix(c, -1, w);
-    lua_pop(L, 1);
-    if (A->m != n || A->n != n)
-      wg_error(L, c->fn, "%s is %dx%d, expected %dx%d (the size of M)", w, A->m, A->n, n, n);
-    blocks[im * nk + ik].A = A;
-    blocks[im * nk + ik].i0 = blocks[im * nk + ik].j0 = 0;
-  }
-}
-
-/* A Mach-keyed Q table: sorted keys into mach, each value one Mach's tables. */
-static void q_by_mach_keys(ctx *c, int q, int n, int nk, wg_modal_spec *s) {
-  lua_State *L = c->L;
-  int count = 0;
-  lua_pushnil(L);
-  while (lua_next(L, q) != 0) {
-    lua_pop(L, 1);
-    if (lua_type(L, -1) != LUA_TNUMBER)
-      wg_error(L, c->fn, "Q: keys must be Mach numbers, got a %s key", luaL_typename(L, -1));
-    count++;
-  }
-  if (count == 0) wg_error(L, c->fn, "Q is empty");
-  double *mach = (double *)scratch(c, (size_t)count * sizeof(double));
-  int i = 0;
-  lua_pushnil(L);
-  while (lua_next(L, q) != 0) {
-    lua_pop(L, 1);
-    mach[i++] = lua_tonumber(L, -1);
-  }
-  for (int a = 1; a < count; a++) /* insertion sort: few Mach numbers */
-    for (int b = a; b > 0 && mach[b] < mach[b - 1]; b--) {
-      double t = mach[b];
-      mach[b] = mach[b - 1];
-      mach[b - 1] = t;
-    }
-  wg_modal_block *blocks = (wg_modal_block *)scratch(c, (size_t)count * nk * sizeof *blocks);
-  for (int im = 0; im < count; im++) {
-    char w[64];
-    snprintf(w, sizeof w, "Q[%.6g]", mach[im]);
-    lua_pushnumber(L, mach[im]);
-    if (lua_gettable(L, q) == LUA_TNIL) { /* an integer-valued float key is stored as integer */
-      lua_pop(L, 1);
-      lua_pushinteger(L, (lua_Integer)mach[im]);
-      lua_gettable(L, q);
-    }
-    q_for_mach(c, -1, n, nk, count, im, blocks, w);
-    lua_pop(L, 1);
-  }
-  s->nmach = count;
-  s->mach = mach;
-  s->Q = blocks;
-}
-
-static int l_modal(lua_State *L) {
-  const char *fn = "wagner.model.modal";
-  wg_checknargs(L, 1, fn);
-  if (!lua_istable(L, 1))
-    return wg_argerr(L, fn, 1, "options table expected, got %s", luaL_typename(L, 1));
-  wg_checkoptions(L, 1, fn, modal_options);
-  ctx c;
-  ctx_init(&c, L, fn, 1);
-  wg_modal_spec s;
-  wg_modal_spec_init(&s);
-  static const char *const req[] = {"M", "K", "k", "Q"};
-  static const char *const reqwhat[] = {"the generalized mass matrix",
-                                        "the generalized stiffness matrix",
-                                        "the list of reduced frequencies", "the table of Q(ik)"};
-  for (int i = 0; i < 4; i++) {
-    if (lua_getfield(L, 1, req[i]) == LUA_TNIL)
-      wg_error(L, fn, "%s (%s) is required", req[i], reqwhat[i]);
-    lua_pop(L, 1);
-  }
-  lua_getfield(L, 1, "M");
-  s.M = get_matrix(&c, -1, "M");
-  lua_getfield(L, 1, "K");
-  s.K = get_matrix(&c, -1, "K");
-  if (lua_getfield(L, 1, "B") != LUA_TNIL) s.B = get_matrix(&c, -1, "B");
-  lua_settop(L, c.anchor);
-  int n = s.M->m;
-  if (s.M->m != s.M->n) wg_error(L, fn, "M must be square, got %dx%d", s.M->m, s.M->n);
-  lua_getfield(L, 1, "k");
-  s.k = get_numbers(&c, -1, "k", &s.nk);
-  lua_pop(L, 1);
-  parse_common(&c, &s, n, 0);
-
-  /* the Q table */
-  lua_getfield(L, 1, "Q");
-  int q = lua_gettop(L);
-  int machtype = lua_getfield(L, 1, "mach");
-  int machidx = lua_gettop(L);
-  if (machtype != LUA_TNIL) {
-    s.mach = get_numbers(&c, machidx, "mach", &s.nmach);
-  } else {
-    double *m0 = (double *)scratch(&c, sizeof(double));
-    m0[0] = 0.0;
-    s.mach = m0;
-    s.nmach = 1;
-  }
-  if (is_matrixlike(L, q)) { /* one matrix: every table side by side (or stacked) */
-    wg_mat *A = get_matrix(&c, q, "Q");
-    wg_modal_block *blocks = (wg_modal_block *)scratch(&c, (size_t)s.nmach * s.nk * sizeof *blocks);
-    blockmap bm = {s.nk, s.nmach, 0, 0};
-    split_blocks(&c, A, n, s.nk * s.nmach, &bm, blocks, "Q");
-    s.Q = blocks;
-  } else if (!lua_istable(L, q)) {
-    return wg_error(L, fn, "Q must be a table or a matrix, got %s", luaL_typename(L, q));
-  } else if (machtype != LUA_TNIL && !is_sequence(L, q)) {
-    return wg_error(L, fn,
-                    "Q is keyed by Mach number, and mach is given too: give the Mach numbers "
-                    "one way (leave out mach, or make Q a list in the order of mach)");
-  } else if (machtype == LUA_TNIL &&
-             !(is_sequence(L, q) && (int)luaL_len(L, q) == s.nk && is_matrixlist(L, q))) {
-    /* not a plain list of nk matrices: a table keyed by Mach number */
-    if (is_sequence(L, q) && is_matrixlist(L, q) && (int)luaL_len(L, q) != s.nk)
-      return wg_error(L, fn,
-                      "Q has %d matrices, but there are %d reduced frequencies k (for several "
-                      "Mach numbers key Q by Mach number, or give mach = {...})",
-                      (int)luaL_len(L, q), s.nk);
-    q_by_mach_keys(&c, q, n, s.nk, &s);
-  } else if (s.nmach == 1 && is_matrixlist(L, q) && (int)luaL_len(L, q) == s.nk) {
-    wg_modal_block *blocks = (wg_modal_block *)scratch(&c, (size_t)s.nk * sizeof *blocks);
-    q_for_mach(&c, q, n, s.nk, 1, 0, blocks, "Q");
-    s.Q = blocks;
-  } else { /* one entry per Mach number of the mach list */
-    int len = (int)luaL_len(L, q);
-    if (len != s.nmach)
-      return wg_error(L, fn, "Q has %d entries, but mach lists %d Mach numbers", len, s.nmach);
-    wg_modal_block *blocks = (wg_modal_block *)scratch(&c, (size_t)s.nmach * s.nk * sizeof *blocks);
-    for (int im = 0; im < s.nmach; im++) {
-      char w[32];
-      snprintf(w, sizeof w, "Q[%d]", im + 1);
-      lua_geti(L, q, im + 1);
-      q_for_mach(&c, -1, n, s.nk, s.nmach, im, blocks, w);
-      lua_pop(L, 1);
-    }
-    s.Q = blocks;
-  }
-  lua_settop(L, c.anchor);
-  return finish(&c, &s);
-}
-
-/* }====================================================================== */
-
-/* {====================================================================== file helpers */
-
-/* Joins dir and name (name unchanged when absolute or when dir is NULL); pushes the result. */
-static const char *push_path(lua_State *L, const char *dir, const char *name) {
-  if (dir == NULL || dir[0] == '\0' || name[0] == '/') return lua_pushstring(L, name);
-  size_t dl = strlen(dir);
-  return lua_pushfstring(L, "%s%s%s", dir, dir[dl - 1] == '/' ? "" : "/", name);
-}
-
-/* Reads a CSV file into a new (anchored) real Lua matrix. */
-static wg_mat *read_csv(ctx *c, const char *path, const char *what) {
-  lua_State *L = c->L;
-  wg_box *h = wg_pushbox(L, free_mat);
   wg_err err;
   wg_err_clear(&err);
-  wg_mat *T = wg_csv_read(path, &err);
-  if (T == NULL) wg_error(L, c->fn, "%s: %s", what, err.msg);
-  h->p = T;
-  wg_mat *A = wg_pushcopy(L, T, c->fn);
-  anchor_top(c);
-  wg_box_free(h);
-  lua_pop(L, 1); /* the holder */
-  return A;
-}
-
-/* A complex (anchored) matrix from a real one holding re,im pairs of columns. */
-static wg_mat *pairs_to_complex(ctx *c, const wg_mat *T) {
-  wg_mat *Z = wg_newmat(c->L, T->m, T->n / 2, WG_COMPLEX, c->fn);
-  wg_csv_pairs(Z, T, NULL);
-  anchor_top(c);
-  return Z;
-}
-
-/* }====================================================================== */
-
-/* {====================================================================== from_csv */
-
-static const char *const csv_options[] = {"dir",
-                                          "M",
-                                          "B",
-                                          "K",
-                                          "Q",
-                                          "k",
-                                          "mach",
-                                          "g",
-                                          "zeta",
-                                          "bref",
-                                          "interpolation",
-                                          "mach_interpolation",
-                                          "extrapolate",
-                                          "names",
-                                          "symmetry_tol",
-                                          "order",
-                                          NULL};
-
-/* The file name at opts.key joined with dir (pushed), or NULL when absent. */
-static const char *csv_name(ctx *c, const char *dir, int idx, const char *what) {
-  lua_State *L = c->L;
-  if (lua_type(L, idx) != LUA_TSTRING)
-    wg_error(L, c->fn, "%s must be a file name, got %s", what, luaL_typename(L, idx));
-  return push_path(L, dir, lua_tostring(L, idx));
-}
-
-/* A real matrix from the file named by the string at idx. */
-static wg_mat *csv_matrix(ctx *c, const char *dir, int idx, const char *what) {
-  const char *path = csv_name(c, dir, idx, what);
-  wg_mat *A = read_csv(c, path, what);
-  lua_pop(c->L, 1);
-  return A;
-}
-
-/* Numbers from a number, list, vector or a CSV file name at idx. */
-static double *csv_numbers(ctx *c, const char *dir, int idx, const char *what, int *count) {
-  lua_State *L = c->L;
-  if (lua_type(L, idx) != LUA_TSTRING) return get_numbers(c, idx, what, count);
-  wg_mat *A = csv_matrix(c, dir, idx, what);
-  if (A->m != 1 && A->n != 1)
-    wg_error(L, c->fn, "%s: the file holds a %dx%d matrix, expected a single row or column", what,
-             A->m, A->n);
-  *count = (int)wg_mat_numel(A);
-  return WG_RE(A);
-}
-
-/* One file holding `count` n x n tables side by side, real (n*count columns) or complex as
- * re,im pairs (2*n*count columns). */
-static void csv_q_file(ctx *c, const char *dir, int idx, int n, int count, const blockmap *bm,
-                       wg_modal_block *blocks, const char *what) {
-  wg_mat *T = csv_matrix(c, dir, idx, what);
-  if (T->n == 2 * n * count && T->m == n)
-    T = pairs_to_complex(c, T);
-  else if (!(T->n == n * count && T->m == n))
-    wg_error(c->L, c->fn,
-             "%s holds %dx%d numbers, but %d tables of %dx%d need %dx%d (real) or %dx%d "
-             "(complex, re,im pairs of columns)",
-             what, T->m, T->n, count, n, n, n, n * count, n, 2 * n * count);
-  split_blocks(c, T, n, count, bm, blocks, what);
-}
-
-/* One Mach's tables: a file name (side by side) or a list of nk file names. */
-static void csv_q_mach(ctx *c, const char *dir, int idx, int n, int nk, int nmach, int im,
-                       wg_modal_block *blocks, const char *what) {
-  lua_State *L = c->L;
-  idx = lua_absindex(L, idx);
-  blockmap bm = {nk, nmach, im * nk, 0};
-  if (lua_type(L, idx) == LUA_TSTRING) {
-    csv_q_file(c, dir, idx, n, nk, &bm, blocks, what);
-    return;
-  }
-  if (!lua_istable(L, idx) || (int)luaL_len(L, idx) != nk)
-    wg_error(L, c->fn, "%s must be a file name or a list of %d file names (one per k)", what, nk);
-  for (int ik = 0; ik < nk; ik++) {
-    char w[96];
-    snprintf(w, sizeof w, "%s[%d]", what, ik + 1);
-    lua_geti(L, idx, ik + 1);
-    blockmap one = {nk, nmach, im * nk + ik, 0};
-    csv_q_file(c, dir, lua_gettop(L), n, 1, &one, blocks, w);
-    lua_pop(L, 1);
-  }
-}
-
-static int l_from_csv(lua_State *L) {
-  const char *fn = "wagner.model.from_csv";
-  wg_checknargs(L, 1, fn);
-  if (!lua_istable(L, 1))
-    return wg_argerr(L, fn, 1, "options table expected, got %s", luaL_typename(L, 1));
-  wg_checkoptions(L, 1, fn, csv_options);
-  ctx c;
-  ctx_init(&c, L, fn, 1);
-  wg_modal_spec s;
-  wg_modal_spec_init(&s);
-  const char *dir = NULL;
-  if (lua_getfield(L, 1, "dir") != LUA_TNIL) {
-    if (!lua_isstring(L, -1))
-      wg_error(L, fn, "dir must be a folder name, got %s", luaL_typename(L, -1));
-    dir = lua_tostring(L, -1);
-    anchor_top(&c);
-  } else {
-    lua_pop(L, 1);
-  }
-  static const char *const req[] = {"M", "K", "k", "Q"};
-  for (int i = 0; i < 4; i++) {
-    if (lua_getfield(L, 1, req[i]) == LUA_TNIL) wg_error(L, fn, "%s is required", req[i]);
-    lua_pop(L, 1);
-  }
-  lua_getfield(L, 1, "M");
-  s.M = csv_matrix(&c, dir, -1, "M");
-  lua_getfield(L, 1, "K");
-  s.K = csv_matrix(&c, dir, -1, "K");
-  if (lua_getfield(L, 1, "B") != LUA_TNIL) s.B = csv_matrix(&c, dir, -1, "B");
-  lua_settop(L, c.anchor);
-  int n = s.M->m;
-  if (s.M->m != s.M->n) wg_error(L, fn, "M must be square, got %dx%d", s.M->m, s.M->n);
-  lua_getfield(L, 1, "k");
-  s.k = csv_numbers(&c, dir, lua_gettop(L), "k", &s.nk);
-  lua_settop(L, c.anchor);
-  if (lua_getfield(L, 1, "zeta") != LUA_TNIL) {
-    int nz;
-    s.zeta = csv_numbers(&c, dir, lua_gettop(L), "zeta", &nz);
-    if (nz != n) wg_error(L, fn, "zeta has %d damping ratios, but the model has %d modes", nz, n);
-  }
-  lua_settop(L, c.anchor);
-  parse_common(&c, &s, n, 1);
-  static const char *const orders[] = {"mach", "k", NULL};
-  int korder = get_choice(&c, "order", orders, 0);
-  int machtype = lua_getfield(L, 1, "mach");
-  if (machtype != LUA_TNIL) {
-    s.mach = csv_numbers(&c, dir, lua_gettop(L), "mach", &s.nmach);
-  } else {
-    double *m0 = (double *)scratch(&c, sizeof(double));
-    m0[0] = 0.0;
-    s.mach = m0;
-    s.nmach = 1;
-  }
-  lua_settop(L, c.anchor);
-  lua_getfield(L, 1, "Q");
-  int q = lua_gettop(L);
-  wg_modal_block *blocks;
-  if (lua_type(L, q) == LUA_TSTRING) { /* one file with every table */
-    blocks = (wg_modal_block *)scratch(&c, (size_t)s.nk * s.nmach * sizeof *blocks);
-    blockmap bm = {s.nk, s.nmach, 0, korder};
-    csv_q_file(&c, dir, q, n, s.nk * s.nmach, &bm, blocks, "Q");
-  } else if (!lua_istable(L, q)) {
-    return wg_error(L, fn, "Q must be a file name or a table of file names, got %s",
-                    luaL_typename(L, q));
-  } else if (machtype == LUA_TNIL && !is_sequence(L, q)) { /* keyed by Mach number */
-    int count = 0;
-    lua_pushnil(L);
-    while (lua_next(L, q) != 0) {
-      lua_pop(L, 1);
-      if (lua_type(L, -1) != LUA_TNUMBER)
-        wg_error(L, fn, "Q: keys must be Mach numbers, got a %s key", luaL_typename(L, -1));
-      count++;
-    }
-    double *mach = (double *)scratch(&c, (size_t)count * sizeof(double));
-    int i = 0;
-    lua_pushnil(L);
-    while (lua_next(L, q) != 0) {
-      lua_pop(L, 1);
-      mach[i++] = lua_tonumber(L, -1);
-    }
-    for (int a = 1; a < count; a++)
-      for (int b = a; b > 0 && mach[b] < mach[b - 1]; b--) {
-        double t = mach[b];
-        mach[b] = mach[b - 1];
-        mach[b - 1] = t;
-      }
-    s.mach = mach;
-    s.nmach = count;
-    blocks = (wg_modal_block *)scratch(&c, (size_t)s.nk * s.nmach * sizeof *blocks);
-    for (int im = 0; im < count; im++) {
-      char w[64];
-      snprintf(w, sizeof w, "Q[%.6g]", mach[im]);
-      lua_pushnumber(L, mach[im]);
-      if (lua_gettable(L, q) == LUA_TNIL) {
-        lua_pop(L, 1);
-        lua_pushinteger(L, (lua_Integer)mach[im]);
-        lua_gettable(L, q);
-      }
-      csv_q_mach(&c, dir, -1, n, s.nk, s.nmach, im, blocks, w);
-      lua_pop(L, 1);
-    }
-  } else if (s.nmach == 1 && (int)luaL_len(L, q) == s.nk) { /* one file per k */
-    blocks = (wg_modal_block *)scratch(&c, (size_t)s.nk * sizeof *blocks);
-    csv_q_mach(&c, dir, q, n, s.nk, 1, 0, blocks, "Q");
-  } else if ((int)luaL_len(L, q) == s.nmach) { /* one entry per Mach */
-    blocks = (wg_modal_block *)scratch(&c, (size_t)s.nk * s.nmach * sizeof *blocks);
-    for (int im = 0; im < s.nmach; im++) {
-      char w[32];
-      snprintf(w, sizeof w, "Q[%d]", im + 1);
-      lua_geti(L, q, im + 1);
-      csv_q_mach(&c, dir, -1, n, s.nk, s.nmach, im, blocks, w);
-      lua_pop(L, 1);
-    }
-  } else {
-    return wg_error(L, fn,
-                    "Q lists %d files, but there are %d reduced frequencies and %d Mach numbers",
-                    (int)luaL_len(L, q), s.nk, s.nmach);
-  }
-  s.Q = blocks;
-  lua_settop(L, c.anchor);
-  return finish(&c, &s);
+  if (wg_op4_write(path, count, names, mats, &o, &err) != WG_OK) return wg_raise(L, fn, &err);
+  return 0;
 }
 
 /* }====================================================================== */
@@ -765,243 +237,6 @@ static int l_op4_read(lua_State *L) {
   push_op4(L, path, fn);
   return 2;
 }
-
-static int l_op4_write(lua_State *L) {
-  const char *fn = "wagner.io.op4.write";
-  wg_checknargs(L, 3, fn);
-  const char *path = luaL_checkstring(L, 1);
-  if (!lua_istable(L, 2))
-    return wg_argerr(
-        L, fn, 2,
-        "table of matrices expected ({NAME = matrix} or {{\"NAME\", matrix}, ...}), got %s",
-        luaL_typename(L, 2));
-  static const char *const wopts[] = {"storage", "precision", "exponent", NULL};
-  wg_checkoptions(L, 3, fn, wopts);
-  ctx c;
-  ctx_init(&c, L, fn, lua_isnoneornil(L, 3) ? 2 : 3);
-  wg_op4_wopts o = {WG_OP4_DENSE, 0, 'E'};
-  if (!lua_isnoneornil(L, 3)) {
-    static const char *const st[] = {"dense", "strings", "bigmat", NULL};
-    static const char *const pr[] = {"double", "single", NULL};
-    static const char *const ex[] = {"E", "D", NULL};
-    o.storage = (wg_op4_storage)get_choice(&c, "storage", st, 0);
-    o.single = get_choice(&c, "precision", pr, 0);
-    o.exponent = get_choice(&c, "exponent", ex, 0) ? 'D' : 'E';
-  }
-  /* collect (name, matrix) pairs: a list of pairs keeps its order, a map is sorted by name */
-  int count = 0;
-  lua_pushnil(L);
-  while (lua_next(L, 2) != 0) {
-    lua_pop(L, 1);
-    count++;
-  }
-  if (count == 0) return wg_argerr(L, fn, 2, "no matrix to write");
-  const char **names = (const char **)scratch(&c, (size_t)count * sizeof(char *));
-  const wg_mat **mats = (const wg_mat **)scratch(&c, (size_t)count * sizeof(wg_mat *));
-  if (is_sequence(L, 2)) {
-    for (int i = 0; i < count; i++) {
-      lua_geti(L, 2, i + 1);
-      int pair = lua_gettop(L);
-      if (!lua_istable(L, pair) || lua_geti(L, pair, 1) != LUA_TSTRING)
-        return wg_argerr(L, fn, 2, "entry %d must be a pair {\"NAME\", matrix}", i + 1);
-      names[i] = lua_tostring(L, -1);
-      lua_pop(L, 1);
-      lua_geti(L, pair, 2);
-      char w[48];
-      snprintf(w, sizeof w, "matrix %.16s", names[i]);
-      mats[i] = get_matrix(&c, -1, w);
-      lua_settop(L, c.anchor);
-    }
-  } else {
-    int i = 0;
-    lua_pushnil(L);
-    while (lua_next(L, 2) != 0) {
-      if (lua_type(L, -2) != LUA_TSTRING)
-        return wg_argerr(L, fn, 2, "keys must be matrix names, got a %s key", luaL_typename(L, -2));
-      names[i] = lua_tostring(L, -2);
-      char w[48];
-      snprintf(w, sizeof w, "matrix %.16s", names[i]);
-      mats[i] = get_matrix(&c, -1, w);
-      lua_pop(L, 1);
-      i++;
-    }
-    for (int a = 1; a < count; a++) /* sort by name for a reproducible file */
-      for (int b = a; b > 0 && strcmp(names[b], names[b - 1]) < 0; b--) {
-        const char *tn = names[b];
-        names[b] = names[b - 1];
-        names[b - 1] = tn;
-        const wg_mat *tm = mats[b];
-        mats[b] = mats[b - 1];
-        mats[b - 1] = tm;
-      }
-  }
-  wg_err err;
-  wg_err_clear(&err);
-  if (wg_op4_write(path, count, names, mats, &o, &err) != WG_OK) return wg_raise(L, fn, &err);
-  return 0;
-}
-
-/* }====================================================================== */
-
-/* {====================================================================== from_op4 */
-
-static const char *const op4_options[] = {"file",
-                                          "M",
-                                          "B",
-                                          "K",
-                                          "Q",
-                                          "k",
-                                          "mach",
-                                          "g",
-                                          "zeta",
-                                          "bref",
-                                          "interpolation",
-                                          "mach_interpolation",
-                                          "extrapolate",
-                                          "names",
-                                          "symmetry_tol",
-                                          "order",
-                                          NULL};
-
-/* The matrix `name` in the map at index map (anchored); NULL if optional and absent. */
-static wg_mat *op4_lookup(ctx *c, int map, const char *name, const char *what, const char *path,
-                          int optional) {
-  lua_State *L = c->L;
-  if (lua_getfield(L, map, name) == LUA_TNIL) {
-    lua_pop(L, 1);
-    if (optional) return NULL;
-    char list[200] = "";
-    lua_pushnil(L);
-    while (lua_next(L, map) != 0) {
-      lua_pop(L, 1);
-      if (list[0] != '\0') strncat(list, ", ", sizeof list - strlen(list) - 1);
-      strncat(list, lua_tostring(L, -1), sizeof list - strlen(list) - 1);
-    }
-    wg_error(L, c->fn, "%s: no matrix named %s in '%s' (it holds %s)", what, name, path, list);
-  }
-  wg_mat *A = wg_testmat(L, -1);
-  anchor_top(c);
-  return A;
-}
-
-static int l_from_op4(lua_State *L) {
-  const char *fn = "wagner.model.from_op4";
-  wg_checknargs(L, 1, fn);
-  if (!lua_istable(L, 1))
-    return wg_argerr(L, fn, 1, "options table expected, got %s", luaL_typename(L, 1));
-  wg_checkoptions(L, 1, fn, op4_options);
-  ctx c;
-  ctx_init(&c, L, fn, 1);
-  wg_modal_spec s;
-  wg_modal_spec_init(&s);
-  if (lua_getfield(L, 1, "file") != LUA_TSTRING)
-    return wg_error(L, fn, "file (the OUTPUT4 file name) is required, got %s",
-                    luaL_typename(L, -1));
-  const char *path = lua_tostring(L, -1);
-  anchor_top(&c);
-  if (lua_getfield(L, 1, "k") == LUA_TNIL)
-    return wg_error(
-        L, fn,
-        "k (the reduced frequencies of the tables) is required: OUTPUT4 files do not carry it");
-  lua_pop(L, 1);
-  /* names of the matrices (strings), checked before the file is read */
-  const char *nm[3] = {"MHH", "BHH", "KHH"};
-  const char *keys[3] = {"M", "B", "K"};
-  int bgiven = 0;
-  for (int i = 0; i < 3; i++) {
-    int t = lua_getfield(L, 1, keys[i]);
-    if (t == LUA_TSTRING) {
-      nm[i] = lua_tostring(L, -1);
-      if (i == 1) bgiven = 1;
-      anchor_top(&c);
-    } else if (t == LUA_TBOOLEAN && i == 1 && !lua_toboolean(L, -1)) {
-      nm[i] = NULL; /* B = false: no damping matrix */
-      lua_pop(L, 1);
-    } else if (t != LUA_TNIL) {
-      return wg_error(L, fn, "%s must be the name of a matrix in the file, got %s", keys[i],
-                      luaL_typename(L, -1));
-    } else {
-      lua_pop(L, 1);
-    }
-  }
-  int qt = lua_getfield(L, 1, "Q");
-  int q = lua_gettop(L);
-  if (qt == LUA_TNIL) {
-    lua_pop(L, 1);
-    lua_pushliteral(L, "QHH");
-    q = lua_gettop(L);
-  } else if (qt != LUA_TSTRING && qt != LUA_TTABLE) {
-    return wg_error(L, fn, "Q must be a matrix name or a list of names, got %s",
-                    luaL_typename(L, q));
-  }
-  static const char *const orders[] = {"mach", "k", NULL};
-  int korder = get_choice(&c, "order", orders, 0);
-
-  push_op4(L, path, fn); /* map, list */
-  lua_pop(L, 1);
-  int map = lua_gettop(L);
-  s.M = op4_lookup(&c, map, nm[0], "M", path, 0);
-  s.K = op4_lookup(&c, map, nm[2], "K", path, 0);
-  if (nm[1] != NULL) s.B = op4_lookup(&c, map, nm[1], "B", path, !bgiven);
-  if (s.M->m != s.M->n) wg_error(L, fn, "M (%s) must be square, got %dx%d", nm[0], s.M->m, s.M->n);
-  int n = s.M->m;
-  lua_getfield(L, 1, "k");
-  s.k = get_numbers(&c, -1, "k", &s.nk);
-  lua_pop(L, 1);
-  if (lua_getfield(L, 1, "mach") != LUA_TNIL) {
-    s.mach = get_numbers(&c, -1, "mach", &s.nmach);
-  } else {
-    double *m0 = (double *)scratch(&c, sizeof(double));
-    m0[0] = 0.0;
-    s.mach = m0;
-    s.nmach = 1;
-  }
-  lua_pop(L, 1);
-  parse_common(&c, &s, n, 1);
-  int total = s.nk * s.nmach;
-  wg_modal_block *blocks = (wg_modal_block *)scratch(&c, (size_t)total * sizeof *blocks);
-  if (lua_type(L, q) == LUA_TSTRING) {
-    const char *qn = lua_tostring(L, q);
-    wg_mat *A = op4_lookup(&c, map, qn, "Q", path, 0);
-    blockmap bm = {s.nk, s.nmach, 0, korder};
-    char w[48];
-    snprintf(w, sizeof w, "Q (%.16s)", qn);
-    split_blocks(&c, A, n, total, &bm, blocks, w);
-  } else {
-    int len = (int)luaL_len(L, q);
-    if (len != s.nmach && len != total)
-      return wg_error(L, fn,
-                      "Q lists %d matrices: give one per Mach number (%d, each with the %d k side "
-                      "by side) or one per (Mach, k) pair (%d)",
-                      len, s.nmach, s.nk, total);
-    for (int i = 0; i < len; i++) {
-      if (lua_geti(L, q, i + 1) != LUA_TSTRING)
-        return wg_error(L, fn, "Q[%d] must be a matrix name, got %s", i + 1, luaL_typename(L, -1));
-      const char *qn = lua_tostring(L, -1);
-      wg_mat *A = op4_lookup(&c, map, qn, "Q", path, 0);
-      lua_pop(L, 1);
-      char w[48];
-      snprintf(w, sizeof w, "Q[%d] (%.16s)", i + 1, qn);
-      if (len == s.nmach && (len != total || A->n == n * s.nk || A->m == n * s.nk)) {
-        blockmap bm = {s.nk, s.nmach, i * s.nk, 0};
-        split_blocks(&c, A, n, s.nk, &bm, blocks, w);
-      } else {
-        blockmap bm = {s.nk, s.nmach, i, korder};
-        wg_modal_block tmp[1];
-        blockmap one = {1, 1, 0, 0};
-        split_blocks(&c, A, n, 1, &one, tmp, w);
-        blocks[map_index(&bm, 0)] = tmp[0];
-      }
-    }
-  }
-  s.Q = blocks;
-  lua_settop(L, c.anchor);
-  return finish(&c, &s);
-}
-
-/* }====================================================================== */
-
-/* {====================================================================== modal_table, csv io */
 
 static int l_modal_table(lua_State *L) {
   const char *fn = "wagner.model.modal_table";
@@ -1101,34 +336,21 @@ static int l_csv_write(lua_State *L) {
 
 void wg_open_modal(lua_State *L, int core) {
   core = lua_absindex(L, core);
-
-  /* every function gets wagner.mat.new as upvalue 1 (to convert tables of rows) */
-  lua_getfield(L, core, "mat");
-  lua_getfield(L, -1, "new");
-  lua_remove(L, -2);
-  int matnew = lua_gettop(L);
-
-  static const luaL_Reg model_fns[] = {{"modal", l_modal},
-                                       {"from_csv", l_from_csv},
-                                       {"from_op4", l_from_op4},
-                                       {"modal_table", l_modal_table},
-                                       {NULL, NULL}};
   lua_getfield(L, core, "model");
-  lua_pushvalue(L, matnew);
-  luaL_setfuncs(L, model_fns, 1);
+  lua_pushcfunction(L, l_modal_table);
+  lua_setfield(L, -2, "modal_table");
   lua_pop(L, 1);
 
-  lua_newtable(L); /* core.io */
-  static const luaL_Reg op4_fns[] = {{"read", l_op4_read}, {"write", l_op4_write}, {NULL, NULL}};
-  lua_newtable(L);
-  lua_pushvalue(L, matnew);
-  luaL_setfuncs(L, op4_fns, 1);
+  lua_newtable(L); /* core.io; op4.write and the model constructors come from modal_io.lua */
+  static const luaL_Reg op4_fns[] = {{"read", l_op4_read}, {NULL, NULL}};
+  luaL_newlib(L, op4_fns);
   lua_setfield(L, -2, "op4");
   static const luaL_Reg csv_fns[] = {{"read", l_csv_read}, {"write", l_csv_write}, {NULL, NULL}};
-  lua_newtable(L);
-  lua_pushvalue(L, matnew);
-  luaL_setfuncs(L, csv_fns, 1);
+  luaL_newlib(L, csv_fns);
   lua_setfield(L, -2, "csv");
   lua_setfield(L, core, "io");
-  lua_pop(L, 1); /* matnew */
+
+  static const luaL_Reg raw[] = {{"build", l_build}, {"op4_write", l_op4_write_raw}, {NULL, NULL}};
+  luaL_newlib(L, raw);
+  lua_setfield(L, core, "modal_raw");
 }

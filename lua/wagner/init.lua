@@ -26,7 +26,8 @@ wagner.linspace = core.mat.linspace
 --- Linear aeroelastic models (wagner.model.* constructors; methods in wagner.Model).
 wagner.model = core.model
 wagner.Model = core.Model
-wagner.io = core.io             -- matrix files: Nastran OUTPUT4, CSV (l_modal.c)
+require "wagner.modal_io"        -- model.modal / from_csv / from_op4, io.op4.write (the layout policy)
+wagner.io = core.io             -- matrix files: Nastran OUTPUT4, CSV (readers in l_modal.c)
 wagner.static = require "wagner.static"   -- divergence, control reversal, static response
 wagner.aero = core.aero          -- Theodorsen, T-functions, Wagner lags (l_section.c)
 

@@ -313,3 +313,43 @@ describe("wagner.model.from_op4", function()
   end)
   teardown(function() rmdir(d) end)
 end)
+
+-- Issue 13: strings handed back by __index (a fresh string each time, with a full garbage
+-- collection forced between accesses) must stay alive until the C side is done with them.
+describe("names from __index proxies (issue 13)", function()
+  -- a proxy whose fields are computed, never stored: every access builds a new string
+  local function proxy(get, len)
+    return setmetatable({}, {
+      __index = function(_, k) collectgarbage(); return get(k) end,
+      __len = function() return len end,
+    })
+  end
+
+  it("wagner.io.op4.write keeps the names of {name, matrix} pairs", function()
+    local d = tmpdir()
+    local A, B = M.new { { 1, 2 }, { 3, 4 } }, M.new { { 5, 6, 7 } }
+    local mats = { A, B }
+    local pairs_ = {}
+    for i = 1, 2 do
+      pairs_[i] = proxy(function(k)
+        if k == 1 then return string.format("M%dX%s", i, string.rep("Y", 3)) end
+        if k == 2 then return mats[i] end
+      end, 2)
+    end
+    wg.io.op4.write(d .. "/p.op4", pairs_)
+    collectgarbage()
+    local t, list = wg.io.op4.read(d .. "/p.op4")
+    assert.same({ "M1XYYY", "M2XYYY" }, { list[1].name, list[2].name })
+    assert.is_true(same(t.M1XYYY, A) and same(t.M2XYYY, B))
+    rmdir(d)
+  end)
+
+  it("wagner.model.modal keeps names given through __index", function()
+    local names = proxy(function(k)
+      if k == 1 or k == 2 then return string.format("%s-%d", string.rep("coord", 4), k) end
+    end, 2)
+    local m = wg.model.modal { M = Mm, K = Kk, k = ks, Q = qlist(2), names = names }
+    collectgarbage()
+    assert.same({ "coordcoordcoordcoord-1", "coordcoordcoordcoord-2" }, wg.model.modal_table(m).names)
+  end)
+end)
