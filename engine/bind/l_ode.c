@@ -840,13 +840,6 @@ typedef struct dde_cb {
   int nx, nd, failed;
 } dde_cb;
 
-static int dde_msgh(lua_State *L) {
-  const char *msg = lua_tostring(L, 1);
-  if (msg == NULL) return 1;
-  luaL_traceback(L, L, msg, 1);
-  return 1;
-}
-
 static void fill(lua_State *L, int tab, const double *x, int n) {
   for (int i = 0; i < n; i++) {
     lua_pushnumber(L, x[i]);
@@ -854,34 +847,10 @@ static void fill(lua_State *L, int tab, const double *x, int n) {
   }
 }
 
-static wg_status read_vec(lua_State *L, double *out, int n, const char *what, wg_err *err) {
-  wg_mat *M = wg_testmat(L, -1);
-  wg_status st = WG_OK;
-  if (M != NULL && M->kind == WG_REAL && M->m * M->n == n) {
-    memcpy(out, WG_RE(M), sizeof(double) * (size_t)n);
-  } else if (lua_istable(L, -1) && (int)luaL_len(L, -1) == n) {
-    for (int i = 0; i < n && st == WG_OK; i++) {
-      lua_rawgeti(L, -1, i + 1);
-      int ok;
-      out[i] = lua_tonumberx(L, -1, &ok);
-      lua_pop(L, 1);
-      if (!ok) st = wg_err_set(err, WG_ECALLBACK, "%s returned a non-number at [%d]", what, i + 1);
-    }
-  } else if (lua_type(L, -1) == LUA_TNUMBER && n == 1) {
-    out[0] = lua_tonumber(L, -1);
-  } else {
-    st = wg_err_set(err, WG_ECALLBACK, "%s must return %d numbers, got %s", what, n, luaL_typename(L, -1));
-  }
-  lua_pop(L, 1);
-  return st;
-}
-
 static wg_status dde_f(void *ud, double t, const double *x, const double *xd, double *dx, wg_err *err) {
   dde_cb *c = ud;
   lua_State *L = c->L;
   if (!lua_checkstack(L, 8)) return wg_err_set(err, WG_ENOMEM, "Lua stack overflow");
-  lua_pushcfunction(L, dde_msgh);
-  int h = lua_gettop(L);
   lua_pushvalue(L, c->f);
   lua_pushnumber(L, t);
   fill(L, c->xt, x, c->nx);
@@ -893,37 +862,29 @@ static wg_status dde_f(void *ud, double t, const double *x, const double *xd, do
   }
   lua_pushvalue(L, c->xdt);
   lua_pushvalue(L, c->p);
-  if (lua_pcall(L, 4, 1, h) != LUA_OK) {
+  if (!wg_cb_pcall(L, 4, 1)) { /* the one trampoline (l_util.c) */
     lua_replace(L, c->errslot);
-    lua_pop(L, 1);
     c->failed = 1;
     return wg_err_set(err, WG_ECALLBACK, "the Lua function f raised an error");
   }
-  wg_status st = read_vec(L, dx, c->nx, "f", err);
-  lua_pop(L, 1);
-  return st;
+  return wg_cb_read(L, "f", dx, c->nx, 1, err);
 }
 
 static wg_status dde_hist(void *ud, double t, double *x, wg_err *err) {
   dde_cb *c = ud;
   lua_State *L = c->L;
   if (lua_isfunction(L, c->hist)) {
-    lua_pushcfunction(L, dde_msgh);
-    int h = lua_gettop(L);
     lua_pushvalue(L, c->hist);
     lua_pushnumber(L, t);
-    if (lua_pcall(L, 1, 1, h) != LUA_OK) {
+    if (!wg_cb_pcall(L, 1, 1)) {
       lua_replace(L, c->errslot);
-      lua_pop(L, 1);
       c->failed = 1;
       return wg_err_set(err, WG_ECALLBACK, "the Lua history function raised an error");
     }
-    wg_status st = read_vec(L, x, c->nx, "history", err);
-    lua_pop(L, 1);
-    return st;
+    return wg_cb_read(L, "history", x, c->nx, 1, err);
   }
   lua_pushvalue(L, c->hist);
-  return read_vec(L, x, c->nx, "history", err);
+  return wg_cb_read(L, "history", x, c->nx, 1, err);
 }
 
 /* wagner.ode.dde{nx = , delays = {...}, f = function(t, x, xd, p), history = f(t) | list,

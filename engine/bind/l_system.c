@@ -508,13 +508,6 @@ static int system_gc(lua_State *L) {
 
 /* -- the Lua trampoline -- */
 
-static int msgh(lua_State *L) {
-  const char *msg = lua_tostring(L, 1);
-  if (msg == NULL) return 1; /* a non-string error object travels unchanged */
-  luaL_traceback(L, L, msg, 1);
-  return 1;
-}
-
 /* calls cb[key](t, x, p) leaving one result on the stack; 0 on error (stored) */
 static int lcall(lsys_impl *P, const char *key, double t, const double *x, int nx, wg_err *err) {
   lua_State *L = P->L;
@@ -526,84 +519,37 @@ static int lcall(lsys_impl *P, const char *key, double t, const double *x, int n
     wg_err_set(err, WG_ENOMEM, "Lua stack overflow calling the vector field");
     return 0;
   }
-  lua_pushcfunction(L, msgh);
-  int h = lua_gettop(L);
   lua_getiuservalue(L, P->ud, UV_CB);
-  lua_getfield(L, -1, key);
+  int h = lua_gettop(L);
+  lua_getfield(L, h, key);
   lua_pushnumber(L, t);
-  lua_getfield(L, h + 1, "x");
+  lua_getfield(L, h, "x");
   for (int i = 0; i < nx; i++) {
     lua_pushnumber(L, x[i]);
     lua_rawseti(L, -2, i + 1);
   }
-  lua_getfield(L, h + 1, "p");
-  if (lua_pcall(L, 3, 1, h) != LUA_OK) {
+  lua_getfield(L, h, "p");
+  if (!wg_cb_pcall(L, 3, 1)) { /* the one trampoline (l_util.c) */
     lua_setiuservalue(L, P->ud, UV_ERR);
-    lua_pop(L, 2);
+    lua_pop(L, 1);
     P->failed = 1;
     wg_err_set(err, WG_ECALLBACK, "the Lua function %s raised an error", key);
     return 0;
   }
-  lua_remove(L, h + 1);
   lua_remove(L, h);
   return 1;
-}
-
-/* reads m numbers from the result at the top (a list, or a vector/matrix), pops it */
-static wg_status lread(lsys_impl *P, const char *key, double *out, int m, int n, wg_err *err) {
-  lua_State *L = P->L;
-  wg_mat *M = wg_testmat(L, -1);
-  wg_status st = WG_OK;
-  if (M != NULL) {
-    if (M->kind != WG_REAL || (long)M->m * M->n != (long)m * n || (n > 1 && (M->m != m || M->n != n)))
-      st = wg_err_set(err, WG_EDIM, "the Lua function %s returned a %dx%d matrix, expected %dx%d",
-                      key, M->m, M->n, m, n);
-    else
-      memcpy(out, WG_RE(M), sizeof(double) * (size_t)m * (size_t)n);
-  } else if (lua_istable(L, -1) && n == 1) {
-    if ((int)luaL_len(L, -1) != m)
-      st = wg_err_set(err, WG_EDIM, "the Lua function %s returned %d values, expected %d", key,
-                      (int)luaL_len(L, -1), m);
-    for (int i = 0; st == WG_OK && i < m; i++) {
-      lua_rawgeti(L, -1, i + 1);
-      int isnum;
-      out[i] = lua_tonumberx(L, -1, &isnum);
-      lua_pop(L, 1);
-      if (!isnum)
-        st = wg_err_set(err, WG_ECALLBACK, "the Lua function %s returned a non-number at [%d]",
-                        key, i + 1);
-    }
-  } else if (lua_istable(L, -1)) { /* n x n as a list of rows */
-    for (int i = 0; st == WG_OK && i < m; i++) {
-      if (lua_rawgeti(L, -1, i + 1) != LUA_TTABLE || (int)luaL_len(L, -1) != n)
-        st = wg_err_set(err, WG_EDIM, "the Lua function %s must return %d rows of %d numbers", key, m, n);
-      for (int j = 0; st == WG_OK && j < n; j++) {
-        lua_rawgeti(L, -1, j + 1);
-        int isnum;
-        out[i + (size_t)m * j] = lua_tonumberx(L, -1, &isnum);
-        lua_pop(L, 1);
-        if (!isnum) st = wg_err_set(err, WG_ECALLBACK, "the Lua function %s returned a non-number", key);
-      }
-      lua_pop(L, 1);
-    }
-  } else {
-    st = wg_err_set(err, WG_ECALLBACK, "the Lua function %s must return %s, got %s", key,
-                    n == 1 ? "a list of numbers or a vector" : "a matrix", luaL_typename(L, -1));
-  }
-  lua_pop(L, 1);
-  return st;
 }
 
 static wg_status lsys_f(wg_system *s, double t, const double *x, double *dx, wg_err *err) {
   lsys_impl *P = s->impl;
   if (!lcall(P, "f", t, x, s->nx, err)) return WG_ECALLBACK;
-  return lread(P, "f", dx, s->nx, 1, err);
+  return wg_cb_read(P->L, "f", dx, s->nx, 1, err);
 }
 
 static wg_status lsys_jac(wg_system *s, double t, const double *x, double *J, wg_err *err) {
   lsys_impl *P = s->impl;
   if (!lcall(P, "jac", t, x, s->nx, err)) return WG_ECALLBACK;
-  return lread(P, "jac", J, s->nx, s->nx, err);
+  return wg_cb_read(P->L, "jac", J, s->nx, s->nx, err);
 }
 
 /* keeps the Lua parameter table p in step with the C values */

@@ -496,3 +496,69 @@ void *wg_pushscratch(lua_State *L, size_t bytes, const char *fname) {
 }
 
 /* }====================================================================== */
+
+/* {====================================================================== the callback trampoline */
+
+static int cb_msgh(lua_State *L) {
+  const char *msg = lua_tostring(L, 1);
+  if (msg == NULL) return 1; /* a non-string error object travels unchanged */
+  luaL_traceback(L, L, msg, 1);
+  return 1;
+}
+
+int wg_cb_pcall(lua_State *L, int nargs, int nres) {
+  int base = lua_gettop(L) - nargs; /* the function */
+  lua_pushcfunction(L, cb_msgh);
+  lua_insert(L, base);
+  int rc = lua_pcall(L, nargs, nres, base);
+  lua_remove(L, base);
+  return rc == LUA_OK;
+}
+
+wg_status wg_cb_read(lua_State *L, const char *key, double *out, int m, int n, wg_err *err) {
+  wg_mat *M = wg_testmat(L, -1);
+  wg_status st = WG_OK;
+  if (M != NULL) {
+    if (M->kind != WG_REAL || (long)M->m * M->n != (long)m * n || (n > 1 && (M->m != m || M->n != n)))
+      st = wg_err_set(err, WG_EDIM, "the Lua function %s returned a %dx%d matrix, expected %dx%d",
+                      key, M->m, M->n, m, n);
+    else
+      memcpy(out, WG_RE(M), sizeof(double) * (size_t)m * (size_t)n);
+  } else if (lua_type(L, -1) == LUA_TNUMBER && m * n == 1) {
+    out[0] = lua_tonumber(L, -1);
+  } else if (lua_istable(L, -1) && n == 1) {
+    if ((int)luaL_len(L, -1) != m)
+      st = wg_err_set(err, WG_EDIM, "the Lua function %s returned %d values, expected %d numbers",
+                      key, (int)luaL_len(L, -1), m);
+    for (int i = 0; st == WG_OK && i < m; i++) {
+      lua_rawgeti(L, -1, i + 1);
+      int isnum;
+      out[i] = lua_tonumberx(L, -1, &isnum);
+      lua_pop(L, 1);
+      if (!isnum)
+        st = wg_err_set(err, WG_ECALLBACK, "the Lua function %s returned a non-number at [%d]",
+                        key, i + 1);
+    }
+  } else if (lua_istable(L, -1)) { /* n x n as a list of rows */
+    for (int i = 0; st == WG_OK && i < m; i++) {
+      if (lua_rawgeti(L, -1, i + 1) != LUA_TTABLE || (int)luaL_len(L, -1) != n)
+        st = wg_err_set(err, WG_EDIM, "the Lua function %s must return %d rows of %d numbers", key, m, n);
+      for (int j = 0; st == WG_OK && j < n; j++) {
+        lua_rawgeti(L, -1, j + 1);
+        int isnum;
+        out[i + (size_t)m * j] = lua_tonumberx(L, -1, &isnum);
+        lua_pop(L, 1);
+        if (!isnum) st = wg_err_set(err, WG_ECALLBACK, "the Lua function %s returned a non-number", key);
+      }
+      lua_pop(L, 1);
+    }
+  } else {
+    st = wg_err_set(err, WG_ECALLBACK, "the Lua function %s must return %s, got %s", key,
+                    n == 1 ? "a list of numbers or a vector" : "a matrix", luaL_typename(L, -1));
+  }
+  lua_pop(L, 1);
+  return st;
+}
+
+
+/* }====================================================================== */

@@ -118,6 +118,19 @@ void wg_box_free(wg_box *b);
 /* Pushes a box holding `bytes` of zeroed malloc'd memory and returns it (raises on no memory). */
 void *wg_pushscratch(lua_State *L, size_t bytes, const char *fname);
 
+/* ---- the one callback trampoline (Lua functions called from C solvers) -------------------- */
+
+/* Calls the function below the nargs arguments on top of the stack under lua_pcall with a
+ * traceback handler (a string error gets the callback's traceback; another error object
+ * travels unchanged). Returns 1 with nres results pushed, or 0 with the error object on top,
+ * for the caller to store and re-raise once C state is clean. Used by the Lua vector fields
+ * (l_system.c) and the delay equations (l_ode.c). */
+int wg_cb_pcall(lua_State *L, int nargs, int nres);
+/* Reads m x n numbers (n == 1: a vector) from the callback result on top (a real Matrix, a list,
+ * a list of rows, or a number when m * n == 1) into out (column-major) and pops it; a wrong
+ * result is a WG_EDIM / WG_ECALLBACK status naming the function `key`. */
+wg_status wg_cb_read(lua_State *L, const char *key, double *out, int m, int n, wg_err *err);
+
 /* ---- progress on a terminal --------------------------------------------------------------- */
 
 /* A progress line on stderr for long C computations: nothing during the first half second,
