@@ -305,6 +305,16 @@ static const char *const ode_optnames[] = {
     "x0", "t", "method", "rtol", "atol", "h", "hmax", "max_steps", "beta", "gamma", "events",
     "event_tol", "poincare", "tout", "dt", "record_events", "progress", "partial", NULL};
 
+/* The core's output grid (wg_ode_grid) for [t0, t1] with spacing dt, in a userdata pushed. */
+static double *push_grid(lua_State *L, double t0, double t1, double dt, long *n, const char *fn) {
+  wg_err err;
+  wg_err_clear(&err);
+  if (wg_ode_grid(t0, t1, dt, NULL, n, &err) != WG_OK) wg_raise(L, fn, &err);
+  double *v = (double *)lua_newuserdatauv(L, sizeof(double) * (size_t)*n, 0);
+  wg_ode_grid(t0, t1, dt, v, n, &err);
+  return v;
+}
+
 /* Reads the options at idx into o; tout (if given) is stored in a userdata pushed on the stack
  * (so it lives as long as the caller keeps it). Returns 1 when tout was pushed. */
 static int read_opts(lua_State *L, int idx, int sysidx, int nx, wg_ode_opts *o, double *t0,
@@ -403,14 +413,7 @@ static int read_opts(lua_State *L, int idx, int sysidx, int nx, wg_ode_opts *o, 
     lua_pop(L, 1);
     if (dt < 0.0) wg_error(L, fn, "option 'dt' must be > 0, got %g", dt);
     if (dt > 0.0 && sysidx != 0) {
-      double span = *t1 - *t0;
-      double cnt = floor(span / dt * (1.0 + 1e-12)) + 1.0;
-      if (cnt > 5e7) wg_error(L, fn, "dt = %g gives %.0f output points; at most 5e7", dt, cnt);
-      long n = (long)cnt;
-      double *v = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
-      for (long k = 0; k < n; k++) v[k] = *t0 + (double)k * dt;
-      o->tout = v;
-      o->ntout = n;
+      o->tout = push_grid(L, *t0, *t1, dt, &o->ntout, fn);
       pushed = 1;
     }
   }
@@ -658,23 +661,9 @@ static int traj_lco(lua_State *L) {
     lua_pop(L, 1);
   } else {
     if (!lua_isnoneornil(L, 2)) lua_pop(L, 1);
-    /* a trajectory of a system with coordinates (n2 > 0): the reference state is the
-     * coordinate with the largest oscillation over the second half, not an aerodynamic lag
-     * state that may swing more */
-    lua_getiuservalue(L, 1, TUV_INFO);
-    int n2 = (int)lua_tointeger(L, -1);
+    lua_getiuservalue(L, 1, TUV_INFO); /* the coordinates, for the core's choice of state */
+    o.ncoord = (int)lua_tointeger(L, -1);
     lua_pop(L, 1);
-    if (n2 > 0 && n2 <= tr->nx && tr->n >= 4) {
-      double best = -1.0;
-      for (int i = 0; i < n2; i++) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (long k = tr->n / 2; k < tr->n; k++) {
-          double v = tr->x[k * tr->nx + i];
-          lo = fmin(lo, v), hi = fmax(hi, v);
-        }
-        if (hi - lo > best) best = hi - lo, o.state = i;
-      }
-    }
   }
   if (!lua_isnoneornil(L, 2) && wg_optbool(L, 2, "poincare", 0, fn)) {
     double *ev = lua_newuserdatauv(L, sizeof(double) * (size_t)(tr->nev + 1), 0);
@@ -935,13 +924,7 @@ static int ode_dde(lua_State *L) {
   if (!isfinite(t1) || !(t1 > t0)) return wg_error(L, fn, "field 't' must give t0 < t1");
   if (o.ntout == 0) {
     double dt = wg_optnumber(L, 1, "dt", 0.0, fn);
-    if (dt > 0.0) {
-      long n = (long)floor((t1 - t0) / dt * (1.0 + 1e-12)) + 1;
-      double *v = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
-      for (long k = 0; k < n; k++) v[k] = t0 + (double)k * dt;
-      o.tout = v;
-      o.ntout = n;
-    }
+    if (dt > 0.0) o.tout = push_grid(L, t0, t1, dt, &o.ntout, fn);
   }
   int partial = wg_optbool(L, 1, "partial", 0, fn);
   l_Traj *tr = newtraj(L, nx, fn);

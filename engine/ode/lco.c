@@ -491,7 +491,17 @@ wg_status wg_lco_analyze(long n, const double *t, int nx, const double *x,
     r->mean[i] = seq_integral(&q, LCO_MEAN_NODES, tw0, tw1) / (tw1 - tw0);
   }
   int s = opts->state;
-  if (s < 0) {
+  if (s < 0 && opts->ncoord > 0 && opts->ncoord <= nx && n >= 4) {
+    double best = -1.0;
+    for (int i = 0; i < opts->ncoord; i++) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (long k = n / 2; k < n; k++) {
+        double v = x[k * nx + i];
+        lo = fmin(lo, v), hi = fmax(hi, v);
+      }
+      if (hi - lo > best) best = hi - lo, s = i;
+    }
+  } else if (s < 0) {
     s = 0;
     for (int i = 1; i < nx; i++)
       if (r->amp[i] > r->amp[s]) s = i;

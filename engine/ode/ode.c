@@ -52,6 +52,20 @@ int wg_ode_method_from_name(const char *name) {
   return -1;
 }
 
+wg_status wg_ode_grid(double t0, double t1, double dt, double *out, long *n, wg_err *err) {
+  *n = 0;
+  if (!(dt > 0.0) || !isfinite(dt)) return wg_err_set(err, WG_EARG, "option 'dt' must be > 0, got %g", dt);
+  if (!isfinite(t0) || !isfinite(t1) || !(t1 > t0))
+    return wg_err_set(err, WG_EARG, "the interval must give t0 < t1, got t0 = %g, t1 = %g", t0, t1);
+  double cnt = floor((t1 - t0) / dt * (1.0 + 1e-12)) + 1.0;
+  if (cnt > (double)WG_ODE_MAX_GRID)
+    return wg_err_set(err, WG_EARG, "dt = %g gives %.0f output points; at most 5e7", dt, cnt);
+  *n = (long)cnt;
+  if (out != NULL)
+    for (long k = 0; k < *n; k++) out[k] = t0 + (double)k * dt;
+  return WG_OK;
+}
+
 void wg_ode_opts_default(wg_ode_opts *o) {
   memset(o, 0, sizeof *o);
   o->method = WG_ODE_DOPRI5;

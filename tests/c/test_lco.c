@@ -547,6 +547,35 @@ static void test_bad_input(void) {
   WG_CHECK(strcmp(wg_lco_kind_name(WG_LCO_UNSETTLED), "unsettled") == 0);
 }
 
+/* The reference state among the coordinates (ncoord): state 1 swings ten times more than the
+ * coordinate state 0, so the automatic choice takes state 1 and ncoord = 1 takes state 0; both
+ * give the period of the sine, 2 pi. */
+static void test_reference_coordinate(void) {
+  long n = 2000;
+  double *t = malloc(sizeof(double) * (size_t)n), *x = malloc(sizeof(double) * 2 * (size_t)n);
+  for (long k = 0; k < n; k++) {
+    t[k] = 0.05 * (double)k;
+    x[2 * k] = sin(t[k]);
+    x[2 * k + 1] = 10.0 * cos(t[k]);
+  }
+  wg_lco_opts o;
+  wg_lco_opts_default(&o);
+  wg_err err;
+  wg_lco_result *r = NULL;
+  WG_CHECK_STATUS(wg_lco_analyze(n, t, 2, x, &o, &r, &err), WG_OK);
+  if (r) WG_CHECK_INT(r->state, 1);
+  wg_lco_result_free(r);
+  o.ncoord = 1;
+  r = NULL;
+  WG_CHECK_STATUS(wg_lco_analyze(n, t, 2, x, &o, &r, &err), WG_OK);
+  if (r) {
+    WG_CHECK_INT(r->state, 0);
+    WG_CHECK_NEAR(r->period, 2 * M_PI, 1e-6);
+  }
+  wg_lco_result_free(r);
+  free(t), free(x);
+}
+
 int main(void) {
   test_saturating();
   test_two_harmonic();
@@ -554,5 +583,6 @@ int main(void) {
   test_window_edges();
   test_spectrum();
   test_bad_input();
+  test_reference_coordinate();
   return wg_test_report("test_lco");
 }

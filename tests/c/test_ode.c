@@ -715,6 +715,25 @@ static void test_interrupt_and_progress(void) {
   wg_system_free(s);
 }
 
+/* The output grid: 0, 0.1, ..., 1 keeps t1 = 1 although 10 * 0.1 rounds below it; a spacing
+ * that does not divide the interval stops before t1; bad spacings and huge grids are refused. */
+static void test_grid(void) {
+  double v[16];
+  long n = 0;
+  wg_err err;
+  WG_CHECK_STATUS(wg_ode_grid(0.0, 1.0, 0.1, v, &n, &err), WG_OK);
+  WG_CHECK_INT(n, 11);
+  WG_CHECK_NEAR(v[10], 1.0, 1e-15);
+  WG_CHECK_NEAR(v[3], 0.3, 1e-15);
+  WG_CHECK_STATUS(wg_ode_grid(2.0, 3.0, 0.3, NULL, &n, &err), WG_OK);
+  WG_CHECK_INT(n, 4);
+  WG_CHECK_STATUS(wg_ode_grid(0.0, 1.0, 0.0, NULL, &n, &err), WG_EARG);
+  WG_CHECK_MSG(&err, "'dt' must be > 0");
+  WG_CHECK_STATUS(wg_ode_grid(1.0, 1.0, 0.1, NULL, &n, &err), WG_EARG);
+  WG_CHECK_STATUS(wg_ode_grid(0.0, 1.0, 1e-9, NULL, &n, &err), WG_EARG);
+  WG_CHECK_MSG(&err, "at most 5e7");
+}
+
 int main(void) {
   test_convergence();
   test_dense_level();
@@ -725,6 +744,7 @@ int main(void) {
   test_events_off();
   test_poincare();
   test_tout_and_resume();
+  test_grid();
   test_errors();
   test_interrupt_and_progress();
   return wg_test_report("test_ode");

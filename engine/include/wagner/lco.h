@@ -112,7 +112,13 @@ typedef struct wg_lco_opts {
   double t_skip;          /* absolute time before which the record is transient;
                              NaN (default): the middle of the record */
   int state;              /* reference state for period and peaks (0-based);
-                             -1 (default): the state with the largest amplitude */
+                             -1 (default): the state with the largest amplitude, or
+                             the coordinate one when ncoord > 0 */
+  int ncoord;             /* > 0 with state = -1: the states 0..ncoord-1 are coordinates, and
+                             the reference is the coordinate with the largest peak-to-peak over
+                             the record's second half, not an aerodynamic lag state that may
+                             swing more (0, default: any state; ignored unless ncoord <= nx
+                             and the record has 4 samples or more) */
   double tol;             /* convergence tolerance on rel_change (default 1e-3) */
   int npeaks;             /* cycles whose peaks are compared, >= 2 (default 4) */
   double decay_tol;       /* amplitude at or below which the motion counts as settled;

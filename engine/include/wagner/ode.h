@@ -91,6 +91,14 @@ typedef struct wg_ode_opts {
 /* Defaults as documented above (method DOPRI5, no Poincare section). */
 void wg_ode_opts_default(wg_ode_opts *o);
 
+/* The output-time grid of an integration over [t0, t1] with spacing dt: t0, t0 + dt, ...,
+ * the last point at most t1 (counted with a relative slack of 1e-12, so t1 itself is kept when
+ * (t1 - t0) / dt is an integer up to rounding). *n gets the count (at most WG_ODE_MAX_GRID);
+ * with out != NULL the times are written there (*n of them). dt must be > 0 and t0 < t1,
+ * both finite. */
+#define WG_ODE_MAX_GRID 50000000L
+wg_status wg_ode_grid(double t0, double t1, double dt, double *out, long *n, wg_err *err);
+
 typedef struct wg_ode_event {
   double t;
   int index;                /* switching function (0-based), -1 for the Poincare section */
