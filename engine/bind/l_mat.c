@@ -825,14 +825,22 @@ static int mat_max(lua_State *L) { return extremum(L, 1, "Matrix:max"); }
 static int mat_min(lua_State *L) { return extremum(L, 0, "Matrix:min"); }
 
 /* A:close(B [, rtol [, atol]]): |A - B| <= atol + rtol |B| elementwise. */
-static int mat_close(lua_State *L) {
-  const char *fn = "Matrix:close";
+static int allclose(lua_State *L, const char *fn) {
   wg_mat *A = wg_checkmat(L, 1, fn), *B = wg_checkmat(L, 2, fn);
   double rtol = luaL_optnumber(L, 3, 1e-10), atol = luaL_optnumber(L, 4, 0.0);
   if (!(rtol >= 0.0)) return wg_argerr(L, fn, 3, "rtol must be >= 0, got %g", rtol);
   if (!(atol >= 0.0)) return wg_argerr(L, fn, 4, "atol must be >= 0, got %g", atol);
   lua_pushboolean(L, wg_mat_allclose(A, B, rtol, atol));
   return 1;
+}
+
+/* A:allclose(B [, rtol [, atol]]) */
+static int mat_allclose(lua_State *L) { return allclose(L, "Matrix:allclose"); }
+
+/* A:close(B, ...): the comparison's old name (close() releases on every other type); warns once */
+static int mat_close(lua_State *L) {
+  wg_deprecated(L, "Matrix:close", "close", "allclose");
+  return allclose(L, "Matrix:close");
 }
 
 /* A:maxdiff(B): max |A(i,j) - B(i,j)| (for reports and tests). */
@@ -961,7 +969,7 @@ static const luaL_Reg mat_methods[] = {
     {"t", mat_t},             {"h", mat_h},             {"emul", mat_emul},
     {"ediv", mat_ediv},       {"epow", mat_epow},       {"trace", mat_trace},
     {"sum", mat_sum},         {"max", mat_max},         {"min", mat_min},
-    {"close", mat_close},     {"maxdiff", mat_maxdiff}, {"totable", mat_totable},
+    {"close", mat_close},     {"allclose", mat_allclose}, {"maxdiff", mat_maxdiff}, {"totable", mat_totable},
     {"tolist", mat_tolist},   {"kron", mat_kron_method},       {NULL, NULL}};
 
 static const luaL_Reg mat_meta[] = {

@@ -69,7 +69,7 @@ describe("det, inv, solve", function()
   it("inv(A) A = I, real and complex", function()
     local A = M.new { { 4, -2, 1 }, { 3, 6, -4 }, { 2, 1, 8 } }
     assert.is_true(small(A:inv() * A - M.eye(3), 1e-14))
-    assert.is_true(M.new { { 2, 1 }, { 1, 1 } }:inv():close(M.new { { 1, -1 }, { -1, 2 } }, 0, 1e-15))
+    assert.is_true(M.new { { 2, 1 }, { 1, 1 } }:inv():allclose(M.new { { 1, -1 }, { -1, 2 } }, 0, 1e-15))
     local Z = rand(4, 4, 3, "complex")
     local X = Z:inv()
     assert.is_true(X:is_complex())
@@ -79,7 +79,7 @@ describe("det, inv, solve", function()
   it("solve gives the known solution and a small residual", function()
     local A = M.new { { 3, 2, -1 }, { 2, -2, 4 }, { -1, 0.5, -1 } }
     local x = A:solve(M.new { 1, -2, 0 })
-    assert.is_true(x:close(M.new { 1, -2, -2 }, 0, 1e-14))
+    assert.is_true(x:allclose(M.new { 1, -2, -2 }, 0, 1e-14))
     local Z, B = rand(5, 5, 11, "complex"), rand(5, 2, 12)
     local X = Z:solve(B)
     assert.same({ 5, 2 }, { X:size() })
@@ -115,7 +115,7 @@ describe("least squares", function()
   it("fits a line: the normal-equation solution 1.3 + 0.8 x", function()
     local A = M.new { { 1, 0 }, { 1, 1 }, { 1, 2 }, { 1, 3 } }
     local x, rank = A:lstsq(M.new { 1, 3, 2, 4 })
-    assert.is_true(x:close(M.new { 1.3, 0.8 }, 0, 1e-14))
+    assert.is_true(x:allclose(M.new { 1.3, 0.8 }, 0, 1e-14))
     assert.equal(2, rank)
     assert.is_true(math.type(rank) == "integer")
   end)
@@ -129,10 +129,10 @@ describe("least squares", function()
 
   it("gives the minimum-norm solution of an underdetermined system", function()
     local x, rank = M.new { { 1, 2, 3 } }:lstsq(M.new { 14 })
-    assert.is_true(x:close(M.new { 1, 2, 3 }, 0, 1e-14))
+    assert.is_true(x:allclose(M.new { 1, 2, 3 }, 0, 1e-14))
     assert.equal(1, rank)
     x, rank = M.new { { 1, 1 }, { 1, 1 } }:lstsq(M.new { 2, 2 })
-    assert.is_true(x:close(M.new { 1, 1 }, 0, 1e-14))
+    assert.is_true(x:allclose(M.new { 1, 1 }, 0, 1e-14))
     assert.equal(1, rank)
   end)
 
@@ -140,7 +140,7 @@ describe("least squares", function()
     local D = M.diag { 1, 1e-6 }
     local x, rank = D:lstsq(M.new { 1, 1 }, { rcond = 1e-3 })
     assert.equal(1, rank)
-    assert.is_true(x:close(M.new { 1, 0 }, 0, 1e-15))
+    assert.is_true(x:allclose(M.new { 1, 0 }, 0, 1e-15))
     local X0, r0 = D:lstsq(M.zeros(2, 0))
     assert.same({ 2, 0, 2 }, { X0:nrows(), X0:ncols(), r0 })
     assert.has_error(function() D:lstsq(M.new { 1, 1 }, { tol = 1 }) end,
@@ -190,7 +190,7 @@ describe("SVD, pinv, rank, cond, norm", function()
       assert.is_true(small((X * A):h() - X * A, 1e-13))
       assert.equal(2, A:rank())
     end
-    assert.is_true(M.diag { 1, 1e-6 }:pinv(1e-3):close(M.diag { 1, 0 }, 0, 1e-15))
+    assert.is_true(M.diag { 1, 1e-6 }:pinv(1e-3):allclose(M.diag { 1, 0 }, 0, 1e-15))
     assert.has_error(function() M.eye(2):pinv(-1) end,
       "Matrix:pinv: bad argument #1: tol must be >= 0, got -1")
   end)
@@ -251,8 +251,8 @@ describe("LU, QR, Cholesky", function()
     -- partial pivoting on [[1,2],[3,4]] takes row 2 first
     local L, U, P = M.new { { 1, 2 }, { 3, 4 } }:lu()
     assert.is_true(P == M.new { { 0, 1 }, { 1, 0 } })
-    assert.is_true(U:close(M.new { { 3, 4 }, { 0, 2 / 3 } }, 0, 1e-15))
-    assert.is_true(L:close(M.new { { 1, 0 }, { 1 / 3, 1 } }, 0, 1e-15))
+    assert.is_true(U:allclose(M.new { { 3, 4 }, { 0, 2 / 3 } }, 0, 1e-15))
+    assert.is_true(L:allclose(M.new { { 1, 0 }, { 1 / 3, 1 } }, 0, 1e-15))
   end)
 
   it("A = Q R with orthonormal Q and upper R, full and economy", function()
@@ -279,10 +279,10 @@ describe("LU, QR, Cholesky", function()
 
   it("chol of [[4,12,-16],[12,37,-43],[-16,-43,98]] is [[2,6,-8],[0,1,5],[0,0,3]]", function()
     local R = M.new { { 4, 12, -16 }, { 12, 37, -43 }, { -16, -43, 98 } }:chol()
-    assert.is_true(R:close(M.new { { 2, 6, -8 }, { 0, 1, 5 }, { 0, 0, 3 } }, 0, 1e-14))
+    assert.is_true(R:allclose(M.new { { 2, 6, -8 }, { 0, 1, 5 }, { 0, 0, 3 } }, 0, 1e-14))
     -- Hermitian: A = R^H R for R = [[2, 1+i], [0, 3]]
     local Rz = M.new { { C(2, 0), C(1, 1) }, { 0, 3 } }
-    assert.is_true((Rz:h() * Rz):chol():close(Rz, 0, 1e-14))
+    assert.is_true((Rz:h() * Rz):chol():allclose(Rz, 0, 1e-14))
   end)
 
   it("refuses a matrix that is not positive definite, or not symmetric", function()
@@ -302,12 +302,12 @@ describe("eigenproblems", function()
     local A = M.new { { 2, 1 }, { 1, 2 } }
     local w, V = A:eigh()
     assert.is_false(w:is_complex())
-    assert.is_true(w:close(M.new { 1, 3 }, 0, 1e-15))
+    assert.is_true(w:allclose(M.new { 1, 3 }, 0, 1e-15))
     assert.is_true(small(A * V - V * M.diag(w), 1e-14))
     assert.is_true(small(V:t() * V - M.eye(2), 1e-14))
     local H = M.new { { C(2, 0), I }, { -1 * I, C(2, 0) } }
     local wh, Vh = H:eigh()
-    assert.is_true(wh:close(M.new { 1, 3 }, 0, 1e-15))
+    assert.is_true(wh:allclose(M.new { 1, 3 }, 0, 1e-15))
     assert.is_true(small(H * Vh - Vh * M.diag(wh), 1e-14))
     assert.equal(1, select("#", A:eigh { vectors = false }))
   end)
@@ -422,18 +422,18 @@ describe("expm", function()
     for _, t in ipairs { 1e-3, 0.2, 0.9, 2, 5, 10, 100 } do
       local E = M.new { { 0, -t }, { t, 0 } }:expm()
       local R = M.new { { math.cos(t), -math.sin(t) }, { math.sin(t), math.cos(t) } }
-      assert.is_true(E:close(R, 0, 1e-13 * math.max(1, t)))
+      assert.is_true(E:allclose(R, 0, 1e-13 * math.max(1, t)))
     end
   end)
 
   it("of a nilpotent matrix is the finite series I + N + N^2/2", function()
     local N = M.new { { 0, 1, 2 }, { 0, 0, 3 }, { 0, 0, 0 } }
-    assert.is_true(N:expm():close(M.eye(3) + N + N * N * 0.5, 0, 1e-14))
+    assert.is_true(N:expm():allclose(M.eye(3) + N + N * N * 0.5, 0, 1e-14))
   end)
 
   it("of a diagonal matrix is exp of the diagonal", function()
     local E = M.diag { 1, -2, 7 }:expm()
-    assert.is_true(E:close(M.diag { math.exp(1), math.exp(-2), math.exp(7) }, 1e-14, 0))
+    assert.is_true(E:allclose(M.diag { math.exp(1), math.exp(-2), math.exp(7) }, 1e-14, 0))
   end)
 
   it("expm(A) expm(-A) = I, real and complex", function()
@@ -449,15 +449,15 @@ describe("expm", function()
     local E = M.new { { -49, 24 }, { -64, 31 } }:expm()
     local X = M.new { { -2 * e1 + 3 * e17, 1.5 * e1 - 1.5 * e17 },
                       { -4 * e1 + 4 * e17, 3 * e1 - 2 * e17 } }
-    assert.is_true(E:close(X, 0, 1e-12))
+    assert.is_true(E:allclose(X, 0, 1e-12))
   end)
 
   it("complex: exp(i t J) = cosh(t) I + i sinh(t) J", function()
     local t = 20
     local J = M.new { { 0, -1 }, { 1, 0 } }
     local E = (J * (I * t)):expm()
-    assert.is_true(E:close(M.eye(2) * math.cosh(t) + J * (I * math.sinh(t)), 0, 1e-13 * math.cosh(t)))
-    assert.is_true(wg.mat.expm(J * (I * t)):close(E, 0, 0))
+    assert.is_true(E:allclose(M.eye(2) * math.cosh(t) + J * (I * math.sinh(t)), 0, 1e-13 * math.cosh(t)))
+    assert.is_true(wg.mat.expm(J * (I * t)):allclose(E, 0, 0))
   end)
 
   it("refuses bad input", function()

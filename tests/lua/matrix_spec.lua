@@ -177,11 +177,32 @@ describe("arithmetic", function()
 
   it("close and maxdiff compare within a tolerance", function()
     local C = A + 1e-12
-    assert.is_true(C:close(A, 1e-11))
-    assert.is_false(C:close(A, 1e-14))
-    assert.is_true(C:close(A, 0, 2e-12))
+    assert.is_true(C:allclose(A, 1e-11))
+    assert.is_false(C:allclose(A, 1e-14))
+    assert.is_true(C:allclose(A, 0, 2e-12))
     assert.is_false(A == C)
     assert.is_true(math.abs(A:maxdiff(C) - 1e-12) < 1e-15)
+  end)
+
+  it("keeps the old name close for one release, with one deprecation warning", function()
+    local src = os.getenv("WG_SOURCE_DIR") or "."
+    local exe = os.getenv("WG_EXE") or (src .. "/build/wagner")
+    local f = os.tmpname()
+    local h = assert(io.open(f, "w"))
+    h:write([[
+      local M = require("wagner").mat
+      local A = M.new { { 1, 2 }, { 3, 4 } }
+      print(A:close(A + 1e-12, 1e-11), A:close(A + 1e-12, 1e-14), A:close(A, 0, 0))
+    ]])
+    h:close()
+    local p = assert(io.popen(string.format("'%s' '%s' 2>&1", exe, f)))
+    local out = p:read("a")
+    p:close()
+    os.remove(f)
+    assert.truthy(out:find("true\tfalse\ttrue", 1, true), out)
+    local n = 0
+    for _ in out:gmatch("Matrix:close: warning: 'close' is deprecated, use 'allclose'") do n = n + 1 end
+    assert.equal(1, n, out)
   end)
 end)
 

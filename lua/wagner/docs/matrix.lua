@@ -149,9 +149,12 @@ complex first) rather than giving NaN; zero to a negative power is refused rathe
     summary = "Largest element of a real matrix and its position.", text = "" },
   { name = "Matrix:min", sig = "x, i, j = A:min()",
     summary = "Smallest element of a real matrix and its position.", text = "" },
-  { name = "Matrix:close", sig = "b = A:close(B [, rtol [, atol]])",
+  { name = "Matrix:allclose", sig = "b = A:allclose(B [, rtol [, atol]])",
     summary = "true when |A(i,j) - B(i,j)| <= atol + rtol |B(i,j)| everywhere (defaults 1e-10, 0).",
     text = [[Shapes must be equal (otherwise false).]] },
+  { name = "Matrix:close", sig = "b = A:close(B [, rtol [, atol]])",
+    summary = "Deprecated name of Matrix:allclose (warns once; goes in the next release).",
+    text = [[Renamed because close() releases the object on every other type.]] },
   { name = "Matrix:maxdiff", sig = "d = A:maxdiff(B)",
     summary = "max |A(i,j) - B(i,j)| over all elements (equal shapes).", text = "" },
 
