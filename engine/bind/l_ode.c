@@ -975,11 +975,182 @@ static int ode_methods_list(lua_State *L) {
   return 1;
 }
 
+/* {====================================================================== table form */
+
+static void push_numbers(lua_State *L, const double *v, long n) {
+  lua_createtable(L, (int)n, 0);
+  for (long k = 0; k < n; k++) {
+    lua_pushnumber(L, v[k]);
+    lua_rawseti(L, -2, k + 1);
+  }
+}
+
+/* Trajectory:to_table() -> the plain-table form (docs/methods/integrators.md, "Trajectory
+ * files"): format, version, nx, ncoord, names, t, x (point-major), events, stats, status,
+ * code, reason. */
+static int traj_to_table(lua_State *L) {
+  const char *fn = "Trajectory:to_table";
+  wg_checknargs(L, 1, fn);
+  wg_traj *tr = checktraj(L, 1, fn);
+  lua_createtable(L, 0, 13);
+  lua_pushliteral(L, "wagner.Trajectory");
+  lua_setfield(L, -2, "format");
+  lua_pushinteger(L, 1);
+  lua_setfield(L, -2, "version");
+  lua_pushinteger(L, tr->nx);
+  lua_setfield(L, -2, "nx");
+  lua_getiuservalue(L, 1, TUV_INFO);
+  lua_pushinteger(L, lua_tointeger(L, -1));
+  lua_setfield(L, -3, "ncoord");
+  lua_pop(L, 1);
+  traj_names(L);
+  lua_setfield(L, -2, "names");
+  push_numbers(L, tr->t, tr->n);
+  lua_setfield(L, -2, "t");
+  push_numbers(L, tr->x, tr->n * tr->nx);
+  lua_setfield(L, -2, "x");
+  lua_createtable(L, (int)tr->nev, 0);
+  for (long e = 0; e < tr->nev; e++) {
+    const wg_ode_event *v = &tr->ev[e];
+    lua_createtable(L, 0, 5);
+    lua_pushnumber(L, v->t);
+    lua_setfield(L, -2, "t");
+    lua_pushinteger(L, v->index + 1); /* 0: the Poincare section */
+    lua_setfield(L, -2, "index");
+    lua_pushinteger(L, v->dir);
+    lua_setfield(L, -2, "dir");
+    lua_pushinteger(L, v->pos + 1); /* 0: not in the output */
+    lua_setfield(L, -2, "pos");
+    push_numbers(L, tr->ex + e * tr->nx, tr->nx);
+    lua_setfield(L, -2, "x");
+    lua_rawseti(L, -2, e + 1);
+  }
+  lua_setfield(L, -2, "events");
+  push_stats(L, &tr->stats);
+  lua_setfield(L, -2, "stats");
+  lua_pushstring(L, status_word(tr->status));
+  lua_setfield(L, -2, "status");
+  lua_pushinteger(L, (lua_Integer)tr->status);
+  lua_setfield(L, -2, "code");
+  lua_pushstring(L, tr->reason);
+  lua_setfield(L, -2, "reason");
+  return 1;
+}
+
+/* t.key as an integer in [lo, hi] (absent: def); the message names the field. */
+static long tab_integer(lua_State *L, int t, const char *key, long def, long lo, long hi,
+                        const char *fn) {
+  int ty = lua_getfield(L, t, key);
+  long v = def;
+  if (ty != LUA_TNIL) {
+    if (!lua_isinteger(L, -1))
+      wg_error(L, fn, "field '%s' must be an integer, got %s", key,
+               ty == LUA_TNUMBER ? lua_tostring(L, -1) : luaL_typename(L, -1));
+    lua_Integer x = lua_tointeger(L, -1);
+    if (x < lo || x > hi)
+      wg_error(L, fn, "field '%s' must be in [%ld, %ld], got %lld", key, lo, hi, (long long)x);
+    v = (long)x;
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
+/* wagner.ode.from_table(t) -> Trajectory, from the form Trajectory:to_table gives. */
+static int ode_from_table(lua_State *L) {
+  const char *fn = "wagner.ode.from_table";
+  wg_checknargs(L, 1, fn);
+  if (!lua_istable(L, 1)) return wg_argerr(L, fn, 1, "table expected, got %s", luaL_typename(L, 1));
+  lua_settop(L, 1);
+  if (lua_getfield(L, 1, "format") != LUA_TSTRING || strcmp(lua_tostring(L, -1), "wagner.Trajectory") != 0)
+    return wg_error(L, fn, "field 'format' must be \"wagner.Trajectory\" (not a trajectory)");
+  lua_pop(L, 1);
+  long version = tab_integer(L, 1, "version", 0, 1, 1, fn);
+  (void)version;
+  int nx = (int)tab_integer(L, 1, "nx", 0, 1, 1000000, fn);
+  int ncoord = (int)tab_integer(L, 1, "ncoord", 0, 0, nx, fn);
+  int n, nxx;
+  lua_getfield(L, 1, "t");
+  const double *t = wg_checknumbers(L, -1, "t", &n, fn); /* 3 */
+  lua_getfield(L, 1, "x");
+  const double *x = wg_checknumbers(L, -1, "x", &nxx, fn); /* 5 */
+  if ((long)nxx != (long)n * nx)
+    return wg_error(L, fn, "x has %d numbers, but %d points of %d states need %ld", nxx, n, nx,
+                    (long)n * nx);
+  int names = 0;
+  if (lua_getfield(L, 1, "names") == LUA_TTABLE && luaL_len(L, -1) > 0) { /* 6 */
+    int nt = lua_gettop(L);
+    if ((int)luaL_len(L, nt) != nx)
+      return wg_error(L, fn, "names has %d entries, but there are %d states", (int)luaL_len(L, nt), nx);
+    lua_createtable(L, nx, 0); /* a plain copy: the trajectory keeps it */
+    for (int i = 1; i <= nx; i++) {
+      if (lua_geti(L, nt, i) != LUA_TSTRING)
+        return wg_error(L, fn, "names[%d] must be a string, got %s", i, luaL_typename(L, -1));
+      lua_rawseti(L, -2, i);
+    }
+    names = lua_gettop(L);
+  }
+  l_Traj *u = newtraj(L, nx, fn);
+  int ti = lua_gettop(L);
+  if (names) {
+    lua_pushvalue(L, names);
+    lua_setiuservalue(L, ti, TUV_NAMES);
+  }
+  lua_pushinteger(L, ncoord);
+  lua_setiuservalue(L, ti, TUV_INFO);
+  wg_traj *tr = u->core;
+  wg_err err;
+  for (int k = 0; k < n; k++)
+    if (wg_traj_push(tr, t[k], x + (size_t)k * nx, &err) != WG_OK) return wg_raise(L, fn, &err);
+  if (lua_getfield(L, 1, "events") == LUA_TTABLE) {
+    int et = lua_gettop(L);
+    long ne = (long)luaL_len(L, et);
+    for (long e = 1; e <= ne; e++) {
+      if (lua_geti(L, et, e) != LUA_TTABLE)
+        return wg_error(L, fn, "events[%ld] must be a table, got %s", e, luaL_typename(L, -1));
+      int ev = lua_gettop(L);
+      wg_ode_event v;
+      if (lua_getfield(L, ev, "t") != LUA_TNUMBER)
+        return wg_error(L, fn, "events[%ld].t must be a number", e);
+      v.t = lua_tonumber(L, -1);
+      lua_pop(L, 1);
+      v.index = (int)tab_integer(L, ev, "index", 0, 0, 1000000, fn) - 1;
+      v.dir = (int)tab_integer(L, ev, "dir", 0, -1, 1, fn);
+      v.pos = tab_integer(L, ev, "pos", 0, 0, n, fn) - 1;
+      int m;
+      lua_getfield(L, ev, "x");
+      const double *xe = wg_checknumbers(L, -1, "events[].x", &m, fn);
+      if (m != nx) return wg_error(L, fn, "events[%ld].x has %d numbers, expected %d", e, m, nx);
+      if (wg_traj_push_event(tr, &v, xe, &err) != WG_OK) return wg_raise(L, fn, &err);
+      lua_settop(L, et);
+    }
+  }
+  lua_settop(L, ti);
+  if (lua_getfield(L, 1, "stats") == LUA_TTABLE) {
+    int st = lua_gettop(L);
+    wg_ode_stats *S = &tr->stats;
+    const struct { const char *k; long *v; } f[] = {
+        {"steps", &S->steps}, {"rejected", &S->rejected}, {"fevals", &S->fevals},
+        {"jevals", &S->jevals}, {"lu", &S->lu}, {"newton_fails", &S->newton_fails},
+        {"events", &S->events}};
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+      *f[i].v = tab_integer(L, st, f[i].k, 0, 0, 0x7fffffffL, fn);
+  }
+  lua_settop(L, ti);
+  tr->status = (wg_status)tab_integer(L, 1, "code", 0, -1000, 1000, fn);
+  if (lua_getfield(L, 1, "reason") == LUA_TSTRING)
+    snprintf(tr->reason, sizeof tr->reason, "%s", lua_tostring(L, -1));
+  lua_settop(L, ti);
+  return 1;
+}
+
+/* }====================================================================== */
+
 static const luaL_Reg traj_methods[] = {
     {"size", traj_size},     {"times", traj_times}, {"states", traj_states}, {"get", traj_get},
     {"at", traj_at},         {"last", traj_last},   {"events", traj_events}, {"stats", traj_stats},
     {"status", traj_status}, {"names", traj_names}, {"csv", traj_csv},       {"close", traj_gc},
-    {"lco", traj_lco},       {"spectrum", traj_spectrum}, {NULL, NULL}};
+    {"lco", traj_lco},       {"spectrum", traj_spectrum}, {"to_table", traj_to_table},
+    {NULL, NULL}};
 
 static const luaL_Reg ode_obj_methods[] = {
     {"init", ode_init},   {"advance", ode_advance}, {"time", ode_time}, {"state", ode_state},
@@ -987,7 +1158,8 @@ static const luaL_Reg ode_obj_methods[] = {
 
 static const luaL_Reg ode_funcs[] = {{"solve", ode_solve}, {"new", ode_new},
                                      {"dde", ode_dde},     {"methods", ode_methods_list},
-                                     {"interrupted", ode_interrupted}, {NULL, NULL}};
+                                     {"interrupted", ode_interrupted}, {"from_table", ode_from_table},
+                                     {NULL, NULL}};
 
 static int ode_tostring(lua_State *L) {
   l_Ode *o = (l_Ode *)luaL_checkudata(L, 1, WG_ODE_MT);

@@ -74,6 +74,7 @@ end
 wagner.Element = core.Element
 wagner.system = core.system      -- wagner.system(model, opts) or wagner.system{nx =, f =}
 wagner.System = core.System
+require "wagner.trajectory"      -- Trajectory:save, wagner.ode.load (Lua, JSON)
 wagner.ode = core.ode            -- solve, new (stepper), dde, methods
 wagner.Ode = core.Ode
 wagner.Trajectory = core.Trajectory

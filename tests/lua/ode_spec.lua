@@ -699,3 +699,76 @@ describe("wagner.sim.sweep", function()
     assert.truthy(errmsg(wg.sim.sweep, sys, { param = "mu", values = { 1 }, t = 10 }):find("'x0'", 1, true))
   end)
 end)
+
+describe("Trajectory files (save / load, to_table / from_table)", function()
+  local function osc()
+    return wg.system { nx = 2, names = { "x", "v" }, f = function(_, x) return { x[2], -x[1] - 0.1 * x[2] } end }
+  end
+  local function tmp() return os.tmpname() end
+  local function readall(p) local f = assert(io.open(p, "rb")); local s = f:read("a"); f:close(); return s end
+  local function writeall(p, s) local f = assert(io.open(p, "wb")); f:write(s); f:close() end
+
+  -- every number bit for bit: string.pack("<d") of both sides compared
+  local function same_bits(a, b)
+    if type(a) == "number" and type(b) == "number" then return string.pack("<d", a) == string.pack("<d", b) end
+    if type(a) ~= "table" or type(b) ~= "table" then return a == b end
+    for k, v in pairs(a) do if not same_bits(v, b[k]) then return false end end
+    for k in pairs(b) do if a[k] == nil then return false end end
+    return true
+  end
+
+  it("a saved and loaded trajectory equals the original bit for bit, events and names included", function()
+    local tr = wg.ode.solve(osc(), { x0 = { 1, 0 }, t = 20, poincare = { state = "x", value = 0, dir = 1 } })
+    assert.is_true(#tr:events() >= 2)
+    local p = tmp()
+    assert.is_true(tr:save(p))
+    local back = wg.ode.load(p)
+    os.remove(p)
+    local a, b = tr:to_table(), back:to_table()
+    assert.is_true(same_bits(a, b))
+    assert.equal(#tr, #back)
+    assert.equal(0, tr:states():maxdiff(back:states()))
+    assert.same({ "x", "v" }, back:names())
+    assert.equal(tr:status(), back:status())
+    -- the table form builds the same trajectory directly, and the LCO analysis sees the same data
+    local c = wg.ode.from_table(a)
+    assert.is_true(same_bits(a, c:to_table()))
+    local la, lb = tr:lco(), back:lco()
+    assert.equal(la.kind, lb.kind)
+    assert.is_true(same_bits(la.period, lb.period) and same_bits(la.amp[1], lb.amp[1]))
+  end)
+
+  it("refuses a truncated or corrupted file with a clear message", function()
+    local tr = wg.ode.solve(osc(), { x0 = { 1, 0 }, t = 5, dt = 0.25 })
+    local p = tmp()
+    tr:save(p)
+    local text = readall(p)
+    writeall(p, text:sub(1, #text // 2))
+    local ok, err = pcall(wg.ode.load, p)
+    assert.is_false(ok)
+    assert.truthy(err:find("wagner.ode.load: '" .. p .. "' is not a complete trajectory file", 1, true), err)
+    -- one digit of one state changed: still valid JSON, refused by the checksum
+    local i = text:find('"x":%[') + 5
+    local j = text:find("[1-8]", i)
+    writeall(p, text:sub(1, j - 1) .. string.char(text:byte(j) + 1) .. text:sub(j + 1))
+    ok, err = pcall(wg.ode.load, p)
+    assert.is_false(ok)
+    assert.truthy(err:find("is corrupted: its checksum is", 1, true), err)
+    writeall(p, '{"format":"wagner-rbf"}')
+    ok, err = pcall(wg.ode.load, p)
+    assert.truthy(err:find("is not a saved wagner trajectory", 1, true), err)
+    os.remove(p)
+  end)
+
+  it("from_table checks its table and names the field", function()
+    local t = wg.ode.solve(osc(), { x0 = { 1, 0 }, t = 1, dt = 0.5 }):to_table()
+    t.x[#t.x] = nil
+    local ok, err = pcall(wg.ode.from_table, t)
+    assert.is_false(ok)
+    assert.truthy(err:find("wagner.ode.from_table: x has 5 numbers, but 3 points of 2 states need 6", 1, true), err)
+    ok, err = pcall(wg.ode.from_table, { format = "other" })
+    assert.truthy(err:find("field 'format' must be \"wagner.Trajectory\"", 1, true), err)
+    ok, err = pcall(wg.ode.from_table, { format = "wagner.Trajectory", version = 2, nx = 1, t = {}, x = {} })
+    assert.truthy(err:find("field 'version' must be in [1, 1], got 2", 1, true), err)
+  end)
+end)

@@ -1,0 +1,85 @@
+--- Trajectory files: Trajectory:save(path) and wagner.ode.load(path).
+--
+-- The file is JSON (lua/wagner/json.lua writes every number with the digits that read back
+-- exactly): the table Trajectory:to_table gives, plus a checksum over the bit patterns of every
+-- time and state, so a file that was cut short or changed is refused instead of read as a
+-- different trajectory (docs/methods/integrators.md, "Trajectory files").
+local core = require "wagner.core"
+local json = require "wagner.json"
+local files = require "wagner.files"
+
+local M = {}
+
+local Trajectory = core.Trajectory
+
+-- A 64-bit multiplicative hash (wrapping integer arithmetic) of the bit patterns of the
+-- numbers of t, x and the events' t and x, in that order, as a hex string.
+local function checksum(t)
+  local h = 1469598103934665603 -- FNV offset basis, as a (wrapping) Lua integer
+  local pack, unpack = string.pack, string.unpack
+  local function add(v) h = (h ~ unpack("<i8", pack("<d", v))) * 1099511628211 end
+  for _, v in ipairs(t.t) do add(v) end
+  for _, v in ipairs(t.x) do add(v) end
+  for _, e in ipairs(t.events or {}) do
+    add(e.t)
+    for _, v in ipairs(e.x) do add(v) end
+  end
+  return string.format("%016x", h)
+end
+
+--- Trajectory:save(path): writes the trajectory as JSON (format "wagner.Trajectory", version 1).
+function Trajectory.save(tr, path)
+  local fn = "Trajectory:save"
+  if type(path) ~= "string" then
+    error(string.format("%s: bad argument #1: file name (a string) expected, got %s", fn, type(path)), 2)
+  end
+  local ok, t = pcall(Trajectory.to_table, tr)
+  if not ok then error((tostring(t):gsub("^Trajectory:to_table", fn)), 2) end
+  t.checksum = checksum(t)
+  files.write(path, json.encode(t) .. "\n", fn)
+  return true
+end
+
+-- dkjson marks decoded tables with metatables; plain copies for the C side
+local function plain(v)
+  if type(v) ~= "table" then return v end
+  local c = {}
+  for k, x in pairs(v) do c[k] = plain(x) end
+  return c
+end
+
+--- wagner.ode.load(path) -> Trajectory, from a file written by Trajectory:save.
+function M.load(path)
+  local fn = "wagner.ode.load"
+  if type(path) ~= "string" then
+    error(string.format("%s: bad argument #1: file name (a string) expected, got %s", fn, type(path)), 2)
+  end
+  local text = files.read(path, fn)
+  local okj, t = pcall(json.decode, text)
+  if not okj then
+    error(string.format("%s: '%s' is not a complete trajectory file (%s)", fn, path,
+      (tostring(t):gsub("^wagner%.json%.decode: ", ""))), 2)
+  end
+  if type(t) ~= "table" or t.format ~= "wagner.Trajectory" then
+    error(string.format("%s: '%s' is not a saved wagner trajectory (format = %s)", fn, path,
+      type(t) == "table" and tostring(t.format) or type(t)), 2)
+  end
+  t = plain(t)
+  if type(t.t) ~= "table" or type(t.x) ~= "table" then
+    error(string.format("%s: '%s' has no times or states (fields t and x)", fn, path), 2)
+  end
+  local okc, sum = pcall(checksum, t)
+  if not okc or sum ~= t.checksum then
+    error(string.format("%s: '%s' is corrupted: its checksum is %s, the data give %s", fn, path,
+      tostring(t.checksum), okc and sum or "none (a value is not a number)"), 2)
+  end
+  local ok, tr = pcall(core.ode.from_table, t)
+  if not ok then
+    error((tostring(tr):gsub("^wagner%.ode%.from_table:", fn .. ": '" .. path .. "':")), 2)
+  end
+  return tr
+end
+
+core.ode.load = M.load
+
+return M
