@@ -225,55 +225,6 @@ static int traj_names(lua_State *L) {
   return 1;
 }
 
-/* Trajectory:csv([path [, {every = k}]]): "t,<names...>" rows; returns the text without a path */
-static int traj_csv(lua_State *L) {
-  const char *fn = "Trajectory:csv";
-  wg_traj *tr = checktraj(L, 1, fn);
-  const char *path = luaL_optstring(L, 2, NULL);
-  static const char *const allowed[] = {"every", NULL};
-  wg_checkoptions(L, 3, fn, allowed);
-  lua_Integer every = wg_optinteger(L, 3, "every", 1, fn);
-  if (every < 1) return wg_error(L, fn, "option 'every' must be >= 1, got %lld", (long long)every);
-  luaL_Buffer b;
-  lua_getiuservalue(L, 1, TUV_NAMES);
-  int names = lua_gettop(L);
-  luaL_buffinit(L, &b);
-  luaL_addstring(&b, "t");
-  for (int i = 1; i <= tr->nx; i++) {
-    luaL_addchar(&b, ',');
-    if (lua_istable(L, names) && lua_geti(L, names, i) == LUA_TSTRING) {
-      luaL_addvalue(&b);
-    } else {
-      if (lua_istable(L, names)) lua_pop(L, 1);
-      char nb[16];
-      snprintf(nb, sizeof nb, "x%d", i);
-      luaL_addstring(&b, nb);
-    }
-  }
-  luaL_addchar(&b, '\n');
-  char num[32];
-  for (long k = 0; k < tr->n; k += every) {
-    snprintf(num, sizeof num, "%.17g", tr->t[k]);
-    luaL_addstring(&b, num);
-    for (int i = 0; i < tr->nx; i++) {
-      snprintf(num, sizeof num, ",%.17g", tr->x[k * tr->nx + i]);
-      luaL_addstring(&b, num);
-    }
-    luaL_addchar(&b, '\n');
-  }
-  luaL_pushresult(&b);
-  if (path == NULL) return 1;
-  size_t len;
-  const char *s = lua_tolstring(L, -1, &len);
-  FILE *f = fopen(path, "w");
-  if (f == NULL) return wg_error(L, fn, "cannot open '%s' for writing", path);
-  size_t w = fwrite(s, 1, len, f);
-  int bad = fclose(f) != 0 || w != len;
-  if (bad) return wg_error(L, fn, "writing '%s' failed", path);
-  lua_pushboolean(L, 1);
-  return 1;
-}
-
 static int traj_tostring(lua_State *L) {
   l_Traj *t = (l_Traj *)luaL_checkudata(L, 1, WG_TRAJ_MT);
   if (t->core == NULL) {
@@ -1148,7 +1099,7 @@ static int ode_from_table(lua_State *L) {
 static const luaL_Reg traj_methods[] = {
     {"size", traj_size},     {"times", traj_times}, {"states", traj_states}, {"get", traj_get},
     {"at", traj_at},         {"last", traj_last},   {"events", traj_events}, {"stats", traj_stats},
-    {"status", traj_status}, {"names", traj_names}, {"csv", traj_csv},       {"close", traj_gc},
+    {"status", traj_status}, {"names", traj_names}, {"close", traj_gc},
     {"lco", traj_lco},       {"spectrum", traj_spectrum}, {"to_table", traj_to_table},
     {NULL, NULL}};
 

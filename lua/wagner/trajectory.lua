@@ -40,6 +40,45 @@ function Trajectory.save(tr, path)
   return true
 end
 
+--- Trajectory:csv([path [, {every = k}]]): a header t,<names> (x1, x2, ... for unnamed states)
+-- and one row per k-th point with 17 significant digits; the text, or true once written to path.
+function Trajectory.csv(tr, path, opts)
+  local fn = "Trajectory:csv"
+  if path ~= nil and type(path) ~= "string" then
+    error(string.format("%s: bad argument #1: file name (a string) expected, got %s", fn, type(path)), 2)
+  end
+  if opts ~= nil and type(opts) ~= "table" then
+    error(string.format("%s: bad argument #2: options table expected, got %s", fn, type(opts)), 2)
+  end
+  local every = 1
+  for k, v in pairs(opts or {}) do
+    if k ~= "every" then
+      error(string.format("%s: unknown option '%s' (allowed: every)", fn, tostring(k)), 2)
+    end
+    if math.type(v) ~= "integer" then
+      error(string.format("%s: option 'every' must be an integer, got %s", fn, tostring(v)), 2)
+    end
+    if v < 1 then error(string.format("%s: option 'every' must be >= 1, got %d", fn, v), 2) end
+    every = v
+  end
+  local ok, t = pcall(Trajectory.to_table, tr)
+  if not ok then error((tostring(t):gsub("^Trajectory:to_table", fn)), 2) end
+  local nx, fmt = t.nx, string.format
+  local head = { "t" }
+  for i = 1, nx do head[i + 1] = t.names[i] or ("x" .. i) end
+  local lines = { table.concat(head, ",") }
+  local row = {}
+  for k = 1, #t.t, every do
+    row[1] = fmt("%.17g", t.t[k])
+    for i = 1, nx do row[i + 1] = fmt("%.17g", t.x[(k - 1) * nx + i]) end
+    lines[#lines + 1] = table.concat(row, ",")
+  end
+  lines[#lines + 1] = ""
+  local text = table.concat(lines, "\n")
+  if path == nil then return text end
+  return files.write(path, text, fn)
+end
+
 -- dkjson marks decoded tables with metatables; plain copies for the C side
 local function plain(v)
   if type(v) ~= "table" then return v end
