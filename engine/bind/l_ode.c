@@ -340,8 +340,8 @@ static int read_opts(lua_State *L, int idx, int sysidx, int nx, wg_ode_opts *o, 
       wg_error(L, fn, "poincare.state must be a state number or name");
     }
     lua_pop(L, 1);
-    o->poincare_value = wg_optnumber(L, p, "value", 0.0, fn);
-    o->poincare_dir = (int)wg_optinteger(L, p, "dir", 1, fn);
+    o->poincare_value = wg_optnumber(L, p, "value", o->poincare_value, fn);
+    o->poincare_dir = (int)wg_optinteger(L, p, "dir", o->poincare_dir, fn);
     if (o->poincare_dir < -1 || o->poincare_dir > 1)
       wg_error(L, fn, "poincare.dir must be 1, -1 or 0, got %d", o->poincare_dir);
   }

@@ -80,7 +80,7 @@ void wg_ode_opts_default(wg_ode_opts *o) {
   o->event_tol = 1e-12;
   o->poincare_index = -1;
   o->poincare_value = 0.0;
-  o->poincare_dir = 0;
+  o->poincare_dir = 1;
   o->tout = NULL;
   o->ntout = 0;
   o->record_events_in_output = 0;

@@ -78,8 +78,8 @@ typedef struct wg_ode_opts {
   int events;               /* locate the system's switching functions (default 1) */
   double event_tol;         /* default 1e-12 (absolute, in t) */
   int poincare_index;       /* -1: no Poincare section */
-  double poincare_value;
-  int poincare_dir;
+  double poincare_value;     /* default 0 */
+  int poincare_dir;         /* default +1 (upward crossings); -1 downward, 0 both */
   const double *tout;       /* output times (NULL: every step) */
   long ntout;
   int record_events_in_output;
