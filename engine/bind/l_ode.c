@@ -449,6 +449,18 @@ static void name_traj(lua_State *L, int traj, int sys) {
   lua_setiuservalue(L, traj, TUV_INFO);
 }
 
+/* The one partial-result rule of an integration that ended with st: OK returns; Ctrl-C keeps the
+ * points (keep_interrupted) and raises; another failure raises, or with `partial` is recorded on
+ * the trajectory (status and reason) that the call then returns. */
+static void end_run(lua_State *L, wg_traj *tr, wg_status st, wg_err *err, int partial,
+                    const char *fn) {
+  if (st == WG_OK) return;
+  if (st == WG_EINTR && tr != NULL) keep_interrupted(L, tr, err);
+  if (!partial || st == WG_EINTR || tr == NULL) wg_raise(L, fn, err);
+  tr->status = st;
+  snprintf(tr->reason, sizeof tr->reason, "%s", err->msg);
+}
+
 /* runs init (when x0 given) and advance with the system bound; on a failure either raises or
  * (partial) records the status in the trajectory */
 static void run(lua_State *L, int sysidx, l_Ode *u, wg_traj *tr, int have_x0, double t0,
@@ -467,12 +479,7 @@ static void run(lua_State *L, int sysidx, l_Ode *u, wg_traj *tr, int have_x0, do
   char where[64];
   snprintf(where, sizeof where, "at t = %.10g", wg_ode_time(u->core));
   st = wg_sysunbind_status(L, sysidx, st, &err, where);
-  if (st == WG_EINTR && tr != NULL) keep_interrupted(L, tr, &err);
-  if (st != WG_OK && (!partial || st == WG_EINTR)) wg_raise(L, fn, &err);
-  if (tr != NULL && st != WG_OK) {
-    tr->status = st;
-    snprintf(tr->reason, sizeof tr->reason, "%s", err.msg);
-  }
+  end_run(L, tr, st, &err, partial, fn);
 }
 
 /* wagner.ode.solve(sys, {x0 = , t = {t0, t1}, method = , ...}) -> Trajectory */
@@ -891,12 +898,7 @@ static int ode_dde(lua_State *L) {
     lua_pushvalue(L, errslot);
     return lua_error(L);
   }
-  if (st == WG_EINTR) keep_interrupted(L, tr->core, &err);
-  if (st != WG_OK && (!partial || st == WG_EINTR)) return wg_raise(L, fn, &err);
-  if (st != WG_OK) {
-    tr->core->status = st;
-    snprintf(tr->core->reason, sizeof tr->core->reason, "%s", err.msg);
-  }
+  end_run(L, tr->core, st, &err, partial, fn);
   lua_pushvalue(L, ti);
   return 1;
 }
