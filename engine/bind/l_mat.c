@@ -825,14 +825,22 @@ static int mat_max(lua_State *L) { return extremum(L, 1, "Matrix:max"); }
 static int mat_min(lua_State *L) { return extremum(L, 0, "Matrix:min"); }
 
 /* A:close(B [, rtol [, atol]]): |A - B| <= atol + rtol |B| elementwise. */
-static int mat_close(lua_State *L) {
-  const char *fn = "Matrix:close";
+static int allclose(lua_State *L, const char *fn) {
   wg_mat *A = wg_checkmat(L, 1, fn), *B = wg_checkmat(L, 2, fn);
   double rtol = luaL_optnumber(L, 3, 1e-10), atol = luaL_optnumber(L, 4, 0.0);
   if (!(rtol >= 0.0)) return wg_argerr(L, fn, 3, "rtol must be >= 0, got %g", rtol);
   if (!(atol >= 0.0)) return wg_argerr(L, fn, 4, "atol must be >= 0, got %g", atol);
   lua_pushboolean(L, wg_mat_allclose(A, B, rtol, atol));
   return 1;
+}
+
+/* A:allclose(B [, rtol [, atol]]) */
+static int mat_allclose(lua_State *L) { return allclose(L, "Matrix:allclose"); }
+
+/* A:close(B, ...): the comparison's old name (close() releases on every other type); warns once */
+static int mat_close(lua_State *L) {
+  wg_deprecated(L, "Matrix:close", "close", "allclose");
+  return allclose(L, "Matrix:close");
 }
 
 /* A:maxdiff(B): max |A(i,j) - B(i,j)| (for reports and tests). */
@@ -961,11 +969,10 @@ static const luaL_Reg mat_methods[] = {
     {"t", mat_t},             {"h", mat_h},             {"emul", mat_emul},
     {"ediv", mat_ediv},       {"epow", mat_epow},       {"trace", mat_trace},
     {"sum", mat_sum},         {"max", mat_max},         {"min", mat_min},
-    {"close", mat_close},     {"maxdiff", mat_maxdiff}, {"totable", mat_totable},
+    {"close", mat_close},     {"allclose", mat_allclose}, {"maxdiff", mat_maxdiff}, {"totable", mat_totable},
     {"tolist", mat_tolist},   {"kron", mat_kron_method},       {NULL, NULL}};
 
 static const luaL_Reg mat_meta[] = {
-    {"__index", NULL}, /* the methods table, set below */
     {"__tostring", mat_tostring}, {"__call", mat_call}, {"__len", mat_len},
     {"__add", mat_add},           {"__sub", mat_sub_op}, {"__mul", mat_mul},
     {"__div", mat_div},           {"__unm", mat_unm},    {"__eq", mat_eq},
@@ -986,10 +993,5 @@ void wg_open_matrix(lua_State *L, int module) {
   lua_pushcclosure(L, mat_random, 1);
   lua_setfield(L, module, "random");
 
-  luaL_newmetatable(L, WG_MATRIX_MT);
-  luaL_setfuncs(L, mat_meta, 0);
-  luaL_newlib(L, mat_methods);
-  lua_pushvalue(L, -1);
-  lua_setfield(L, -3, "__index"); /* metatable.__index = methods */
-  lua_remove(L, -2);              /* leave the methods table on the stack */
+  wg_newtype(L, WG_MATRIX_MT, mat_methods, mat_meta); /* leaves the methods table */
 }

@@ -53,10 +53,7 @@ wg_traj *wg_push_trajectory(lua_State *L, int nx, int names, int n2, const char 
 }
 
 static wg_traj *checktraj(lua_State *L, int idx, const char *fn) {
-  l_Traj *t = (l_Traj *)luaL_testudata(L, idx, WG_TRAJ_MT);
-  if (t == NULL) wg_argerr(L, fn, idx, "wagner.Trajectory expected, got %s", luaL_typename(L, idx));
-  if (t->core == NULL) wg_argerr(L, fn, idx, "attempt to use a closed wagner.Trajectory");
-  return t->core;
+  return ((l_Traj *)wg_checkobj(L, idx, WG_TRAJ_MT, fn))->core;
 }
 
 static int traj_gc(lua_State *L) {
@@ -228,55 +225,6 @@ static int traj_names(lua_State *L) {
   return 1;
 }
 
-/* Trajectory:csv([path [, {every = k}]]): "t,<names...>" rows; returns the text without a path */
-static int traj_csv(lua_State *L) {
-  const char *fn = "Trajectory:csv";
-  wg_traj *tr = checktraj(L, 1, fn);
-  const char *path = luaL_optstring(L, 2, NULL);
-  static const char *const allowed[] = {"every", NULL};
-  wg_checkoptions(L, 3, fn, allowed);
-  lua_Integer every = wg_optinteger(L, 3, "every", 1, fn);
-  if (every < 1) return wg_error(L, fn, "option 'every' must be >= 1, got %lld", (long long)every);
-  luaL_Buffer b;
-  lua_getiuservalue(L, 1, TUV_NAMES);
-  int names = lua_gettop(L);
-  luaL_buffinit(L, &b);
-  luaL_addstring(&b, "t");
-  for (int i = 1; i <= tr->nx; i++) {
-    luaL_addchar(&b, ',');
-    if (lua_istable(L, names) && lua_geti(L, names, i) == LUA_TSTRING) {
-      luaL_addvalue(&b);
-    } else {
-      if (lua_istable(L, names)) lua_pop(L, 1);
-      char nb[16];
-      snprintf(nb, sizeof nb, "x%d", i);
-      luaL_addstring(&b, nb);
-    }
-  }
-  luaL_addchar(&b, '\n');
-  char num[32];
-  for (long k = 0; k < tr->n; k += every) {
-    snprintf(num, sizeof num, "%.17g", tr->t[k]);
-    luaL_addstring(&b, num);
-    for (int i = 0; i < tr->nx; i++) {
-      snprintf(num, sizeof num, ",%.17g", tr->x[k * tr->nx + i]);
-      luaL_addstring(&b, num);
-    }
-    luaL_addchar(&b, '\n');
-  }
-  luaL_pushresult(&b);
-  if (path == NULL) return 1;
-  size_t len;
-  const char *s = lua_tolstring(L, -1, &len);
-  FILE *f = fopen(path, "w");
-  if (f == NULL) return wg_error(L, fn, "cannot open '%s' for writing", path);
-  size_t w = fwrite(s, 1, len, f);
-  int bad = fclose(f) != 0 || w != len;
-  if (bad) return wg_error(L, fn, "writing '%s' failed", path);
-  lua_pushboolean(L, 1);
-  return 1;
-}
-
 static int traj_tostring(lua_State *L) {
   l_Traj *t = (l_Traj *)luaL_checkudata(L, 1, WG_TRAJ_MT);
   if (t->core == NULL) {
@@ -307,6 +255,16 @@ static void progress_cb(void *ud, double t, double t0, double t1) {
 static const char *const ode_optnames[] = {
     "x0", "t", "method", "rtol", "atol", "h", "hmax", "max_steps", "beta", "gamma", "events",
     "event_tol", "poincare", "tout", "dt", "record_events", "progress", "partial", NULL};
+
+/* The core's output grid (wg_ode_grid) for [t0, t1] with spacing dt, in a userdata pushed. */
+static double *push_grid(lua_State *L, double t0, double t1, double dt, long *n, const char *fn) {
+  wg_err err;
+  wg_err_clear(&err);
+  if (wg_ode_grid(t0, t1, dt, NULL, n, &err) != WG_OK) wg_raise(L, fn, &err);
+  double *v = (double *)lua_newuserdatauv(L, sizeof(double) * (size_t)*n, 0);
+  wg_ode_grid(t0, t1, dt, v, n, &err);
+  return v;
+}
 
 /* Reads the options at idx into o; tout (if given) is stored in a userdata pushed on the stack
  * (so it lives as long as the caller keeps it). Returns 1 when tout was pushed. */
@@ -382,8 +340,8 @@ static int read_opts(lua_State *L, int idx, int sysidx, int nx, wg_ode_opts *o, 
       wg_error(L, fn, "poincare.state must be a state number or name");
     }
     lua_pop(L, 1);
-    o->poincare_value = wg_optnumber(L, p, "value", 0.0, fn);
-    o->poincare_dir = (int)wg_optinteger(L, p, "dir", 1, fn);
+    o->poincare_value = wg_optnumber(L, p, "value", o->poincare_value, fn);
+    o->poincare_dir = (int)wg_optinteger(L, p, "dir", o->poincare_dir, fn);
     if (o->poincare_dir < -1 || o->poincare_dir > 1)
       wg_error(L, fn, "poincare.dir must be 1, -1 or 0, got %d", o->poincare_dir);
   }
@@ -406,14 +364,7 @@ static int read_opts(lua_State *L, int idx, int sysidx, int nx, wg_ode_opts *o, 
     lua_pop(L, 1);
     if (dt < 0.0) wg_error(L, fn, "option 'dt' must be > 0, got %g", dt);
     if (dt > 0.0 && sysidx != 0) {
-      double span = *t1 - *t0;
-      double cnt = floor(span / dt * (1.0 + 1e-12)) + 1.0;
-      if (cnt > 5e7) wg_error(L, fn, "dt = %g gives %.0f output points; at most 5e7", dt, cnt);
-      long n = (long)cnt;
-      double *v = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
-      for (long k = 0; k < n; k++) v[k] = *t0 + (double)k * dt;
-      o->tout = v;
-      o->ntout = n;
+      o->tout = push_grid(L, *t0, *t1, dt, &o->ntout, fn);
       pushed = 1;
     }
   }
@@ -439,10 +390,7 @@ static int ode_gc(lua_State *L) {
 }
 
 static l_Ode *checkode(lua_State *L, int idx, const char *fn) {
-  l_Ode *o = (l_Ode *)luaL_testudata(L, idx, WG_ODE_MT);
-  if (o == NULL) wg_argerr(L, fn, idx, "wagner.Ode expected, got %s", luaL_typename(L, idx));
-  if (o->core == NULL) wg_argerr(L, fn, idx, "attempt to use a closed wagner.Ode");
-  return o;
+  return (l_Ode *)wg_checkobj(L, idx, WG_ODE_MT, fn);
 }
 
 /* makes the Ode userdata for the system at 1 and the options at 2; leaves it on the top */
@@ -501,6 +449,18 @@ static void name_traj(lua_State *L, int traj, int sys) {
   lua_setiuservalue(L, traj, TUV_INFO);
 }
 
+/* The one partial-result rule of an integration that ended with st: OK returns; Ctrl-C keeps the
+ * points (keep_interrupted) and raises; another failure raises, or with `partial` is recorded on
+ * the trajectory (status and reason) that the call then returns. */
+static void end_run(lua_State *L, wg_traj *tr, wg_status st, wg_err *err, int partial,
+                    const char *fn) {
+  if (st == WG_OK) return;
+  if (st == WG_EINTR && tr != NULL) keep_interrupted(L, tr, err);
+  if (!partial || st == WG_EINTR || tr == NULL) wg_raise(L, fn, err);
+  tr->status = st;
+  snprintf(tr->reason, sizeof tr->reason, "%s", err->msg);
+}
+
 /* runs init (when x0 given) and advance with the system bound; on a failure either raises or
  * (partial) records the status in the trajectory */
 static void run(lua_State *L, int sysidx, l_Ode *u, wg_traj *tr, int have_x0, double t0,
@@ -519,12 +479,7 @@ static void run(lua_State *L, int sysidx, l_Ode *u, wg_traj *tr, int have_x0, do
   char where[64];
   snprintf(where, sizeof where, "at t = %.10g", wg_ode_time(u->core));
   st = wg_sysunbind_status(L, sysidx, st, &err, where);
-  if (st == WG_EINTR && tr != NULL) keep_interrupted(L, tr, &err);
-  if (st != WG_OK && (!partial || st == WG_EINTR)) wg_raise(L, fn, &err);
-  if (tr != NULL && st != WG_OK) {
-    tr->status = st;
-    snprintf(tr->reason, sizeof tr->reason, "%s", err.msg);
-  }
+  end_run(L, tr, st, &err, partial, fn);
 }
 
 /* wagner.ode.solve(sys, {x0 = , t = {t0, t1}, method = , ...}) -> Trajectory */
@@ -640,28 +595,8 @@ static int ode_stats(lua_State *L) {
 
 /* {====================================================================== LCO, spectrum */
 
-/* a box for a C result, so a Lua error while converting it cannot leak it */
-typedef struct cbox {
-  wg_lco_result *lco;
-  wg_spectrum *sp;
-} cbox;
-
-static int cbox_gc(lua_State *L) {
-  cbox *b = (cbox *)lua_touserdata(L, 1);
-  wg_lco_result_free(b->lco);
-  wg_spectrum_free(b->sp);
-  b->lco = NULL;
-  b->sp = NULL;
-  return 0;
-}
-
-static cbox *newbox(lua_State *L) {
-  cbox *b = (cbox *)lua_newuserdatauv(L, sizeof *b, 0);
-  b->lco = NULL;
-  b->sp = NULL;
-  luaL_setmetatable(L, "wagner.ResultBox");
-  return b;
-}
+static void free_lco(void *p) { wg_lco_result_free((wg_lco_result *)p); }
+static void free_spectrum(void *p) { wg_spectrum_free((wg_spectrum *)p); }
 
 
 /* Trajectory:lco{t_skip = , state = , tol = , npeaks = , decay_tol = , poincare = true} */
@@ -684,23 +619,9 @@ static int traj_lco(lua_State *L) {
     lua_pop(L, 1);
   } else {
     if (!lua_isnoneornil(L, 2)) lua_pop(L, 1);
-    /* a trajectory of a system with coordinates (n2 > 0): the reference state is the
-     * coordinate with the largest oscillation over the second half, not an aerodynamic lag
-     * state that may swing more */
-    lua_getiuservalue(L, 1, TUV_INFO);
-    int n2 = (int)lua_tointeger(L, -1);
+    lua_getiuservalue(L, 1, TUV_INFO); /* the coordinates, for the core's choice of state */
+    o.ncoord = (int)lua_tointeger(L, -1);
     lua_pop(L, 1);
-    if (n2 > 0 && n2 <= tr->nx && tr->n >= 4) {
-      double best = -1.0;
-      for (int i = 0; i < n2; i++) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (long k = tr->n / 2; k < tr->n; k++) {
-          double v = tr->x[k * tr->nx + i];
-          lo = fmin(lo, v), hi = fmax(hi, v);
-        }
-        if (hi - lo > best) best = hi - lo, o.state = i;
-      }
-    }
   }
   if (!lua_isnoneornil(L, 2) && wg_optbool(L, 2, "poincare", 0, fn)) {
     double *ev = lua_newuserdatauv(L, sizeof(double) * (size_t)(tr->nev + 1), 0);
@@ -711,11 +632,12 @@ static int traj_lco(lua_State *L) {
     o.events = ev;
     o.nevents = ne;
   }
-  cbox *b = newbox(L);
+  wg_box *b = wg_pushbox(L, free_lco);
   wg_err err;
-  if (wg_lco_analyze(tr->n, tr->t, tr->nx, tr->x, &o, &b->lco, &err) != WG_OK)
-    return wg_raise(L, fn, &err);
-  wg_lco_result *r = b->lco;
+  wg_lco_result *r = NULL;
+  wg_status st = wg_lco_analyze(tr->n, tr->t, tr->nx, tr->x, &o, &r, &err);
+  b->p = r;
+  if (st != WG_OK) return wg_raise(L, fn, &err);
   lua_getiuservalue(L, 1, TUV_NAMES);
   int names = lua_istable(L, -1) ? lua_gettop(L) : 0;
   lua_createtable(L, 0, 20);
@@ -797,12 +719,14 @@ static int traj_spectrum(lua_State *L) {
   spectrum_opts(L, 3, &o, fn);
   long k0 = 0;
   while (k0 < tr->n && tr->t[k0] < tskip) k0++;
-  cbox *b = newbox(L);
+  wg_box *b = wg_pushbox(L, free_spectrum);
   wg_err err;
-  if (wg_spectrum_compute(tr->n - k0, tr->t + k0, tr->x + k0 * tr->nx + i, tr->nx, &o, &b->sp,
-                          &err) != WG_OK)
-    return wg_raise(L, fn, &err);
-  push_spectrum(L, b->sp, fn);
+  wg_spectrum *sp = NULL;
+  wg_status st = wg_spectrum_compute(tr->n - k0, tr->t + k0, tr->x + k0 * tr->nx + i, tr->nx, &o,
+                                     &sp, &err);
+  b->p = sp;
+  if (st != WG_OK) return wg_raise(L, fn, &err);
+  push_spectrum(L, sp, fn);
   return 1;
 }
 
@@ -817,10 +741,13 @@ static int sig_spectrum(lua_State *L) {
   double *t = wg_checknumbers(L, 1, "t", &nt, fn);
   double *y = wg_checknumbers(L, 2, "y", &ny, fn);
   if (nt != ny) return wg_error(L, fn, "t and y must have the same length, got %d and %d", nt, ny);
-  cbox *b = newbox(L);
+  wg_box *b = wg_pushbox(L, free_spectrum);
   wg_err err;
-  if (wg_spectrum_compute(nt, t, y, 1, &o, &b->sp, &err) != WG_OK) return wg_raise(L, fn, &err);
-  push_spectrum(L, b->sp, fn);
+  wg_spectrum *sp = NULL;
+  wg_status st = wg_spectrum_compute(nt, t, y, 1, &o, &sp, &err);
+  b->p = sp;
+  if (st != WG_OK) return wg_raise(L, fn, &err);
+  push_spectrum(L, sp, fn);
   return 1;
 }
 
@@ -860,13 +787,6 @@ typedef struct dde_cb {
   int nx, nd, failed;
 } dde_cb;
 
-static int dde_msgh(lua_State *L) {
-  const char *msg = lua_tostring(L, 1);
-  if (msg == NULL) return 1;
-  luaL_traceback(L, L, msg, 1);
-  return 1;
-}
-
 static void fill(lua_State *L, int tab, const double *x, int n) {
   for (int i = 0; i < n; i++) {
     lua_pushnumber(L, x[i]);
@@ -874,34 +794,10 @@ static void fill(lua_State *L, int tab, const double *x, int n) {
   }
 }
 
-static wg_status read_vec(lua_State *L, double *out, int n, const char *what, wg_err *err) {
-  wg_mat *M = wg_testmat(L, -1);
-  wg_status st = WG_OK;
-  if (M != NULL && M->kind == WG_REAL && M->m * M->n == n) {
-    memcpy(out, WG_RE(M), sizeof(double) * (size_t)n);
-  } else if (lua_istable(L, -1) && (int)luaL_len(L, -1) == n) {
-    for (int i = 0; i < n && st == WG_OK; i++) {
-      lua_rawgeti(L, -1, i + 1);
-      int ok;
-      out[i] = lua_tonumberx(L, -1, &ok);
-      lua_pop(L, 1);
-      if (!ok) st = wg_err_set(err, WG_ECALLBACK, "%s returned a non-number at [%d]", what, i + 1);
-    }
-  } else if (lua_type(L, -1) == LUA_TNUMBER && n == 1) {
-    out[0] = lua_tonumber(L, -1);
-  } else {
-    st = wg_err_set(err, WG_ECALLBACK, "%s must return %d numbers, got %s", what, n, luaL_typename(L, -1));
-  }
-  lua_pop(L, 1);
-  return st;
-}
-
 static wg_status dde_f(void *ud, double t, const double *x, const double *xd, double *dx, wg_err *err) {
   dde_cb *c = ud;
   lua_State *L = c->L;
   if (!lua_checkstack(L, 8)) return wg_err_set(err, WG_ENOMEM, "Lua stack overflow");
-  lua_pushcfunction(L, dde_msgh);
-  int h = lua_gettop(L);
   lua_pushvalue(L, c->f);
   lua_pushnumber(L, t);
   fill(L, c->xt, x, c->nx);
@@ -913,37 +809,29 @@ static wg_status dde_f(void *ud, double t, const double *x, const double *xd, do
   }
   lua_pushvalue(L, c->xdt);
   lua_pushvalue(L, c->p);
-  if (lua_pcall(L, 4, 1, h) != LUA_OK) {
+  if (!wg_cb_pcall(L, 4, 1)) { /* the one trampoline (l_util.c) */
     lua_replace(L, c->errslot);
-    lua_pop(L, 1);
     c->failed = 1;
     return wg_err_set(err, WG_ECALLBACK, "the Lua function f raised an error");
   }
-  wg_status st = read_vec(L, dx, c->nx, "f", err);
-  lua_pop(L, 1);
-  return st;
+  return wg_cb_read(L, "f", dx, c->nx, 1, err);
 }
 
 static wg_status dde_hist(void *ud, double t, double *x, wg_err *err) {
   dde_cb *c = ud;
   lua_State *L = c->L;
   if (lua_isfunction(L, c->hist)) {
-    lua_pushcfunction(L, dde_msgh);
-    int h = lua_gettop(L);
     lua_pushvalue(L, c->hist);
     lua_pushnumber(L, t);
-    if (lua_pcall(L, 1, 1, h) != LUA_OK) {
+    if (!wg_cb_pcall(L, 1, 1)) {
       lua_replace(L, c->errslot);
-      lua_pop(L, 1);
       c->failed = 1;
       return wg_err_set(err, WG_ECALLBACK, "the Lua history function raised an error");
     }
-    wg_status st = read_vec(L, x, c->nx, "history", err);
-    lua_pop(L, 1);
-    return st;
+    return wg_cb_read(L, "history", x, c->nx, 1, err);
   }
   lua_pushvalue(L, c->hist);
-  return read_vec(L, x, c->nx, "history", err);
+  return wg_cb_read(L, "history", x, c->nx, 1, err);
 }
 
 /* wagner.ode.dde{nx = , delays = {...}, f = function(t, x, xd, p), history = f(t) | list,
@@ -994,13 +882,7 @@ static int ode_dde(lua_State *L) {
   if (!isfinite(t1) || !(t1 > t0)) return wg_error(L, fn, "field 't' must give t0 < t1");
   if (o.ntout == 0) {
     double dt = wg_optnumber(L, 1, "dt", 0.0, fn);
-    if (dt > 0.0) {
-      long n = (long)floor((t1 - t0) / dt * (1.0 + 1e-12)) + 1;
-      double *v = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
-      for (long k = 0; k < n; k++) v[k] = t0 + (double)k * dt;
-      o.tout = v;
-      o.ntout = n;
-    }
+    if (dt > 0.0) o.tout = push_grid(L, t0, t1, dt, &o.ntout, fn);
   }
   int partial = wg_optbool(L, 1, "partial", 0, fn);
   l_Traj *tr = newtraj(L, nx, fn);
@@ -1016,12 +898,7 @@ static int ode_dde(lua_State *L) {
     lua_pushvalue(L, errslot);
     return lua_error(L);
   }
-  if (st == WG_EINTR) keep_interrupted(L, tr->core, &err);
-  if (st != WG_OK && (!partial || st == WG_EINTR)) return wg_raise(L, fn, &err);
-  if (st != WG_OK) {
-    tr->core->status = st;
-    snprintf(tr->core->reason, sizeof tr->core->reason, "%s", err.msg);
-  }
+  end_run(L, tr->core, st, &err, partial, fn);
   lua_pushvalue(L, ti);
   return 1;
 }
@@ -1051,11 +928,182 @@ static int ode_methods_list(lua_State *L) {
   return 1;
 }
 
+/* {====================================================================== table form */
+
+static void push_numbers(lua_State *L, const double *v, long n) {
+  lua_createtable(L, (int)n, 0);
+  for (long k = 0; k < n; k++) {
+    lua_pushnumber(L, v[k]);
+    lua_rawseti(L, -2, k + 1);
+  }
+}
+
+/* Trajectory:to_table() -> the plain-table form (docs/methods/integrators.md, "Trajectory
+ * files"): format, version, nx, ncoord, names, t, x (point-major), events, stats, status,
+ * code, reason. */
+static int traj_to_table(lua_State *L) {
+  const char *fn = "Trajectory:to_table";
+  wg_checknargs(L, 1, fn);
+  wg_traj *tr = checktraj(L, 1, fn);
+  lua_createtable(L, 0, 13);
+  lua_pushliteral(L, "wagner.Trajectory");
+  lua_setfield(L, -2, "format");
+  lua_pushinteger(L, 1);
+  lua_setfield(L, -2, "version");
+  lua_pushinteger(L, tr->nx);
+  lua_setfield(L, -2, "nx");
+  lua_getiuservalue(L, 1, TUV_INFO);
+  lua_pushinteger(L, lua_tointeger(L, -1));
+  lua_setfield(L, -3, "ncoord");
+  lua_pop(L, 1);
+  traj_names(L);
+  lua_setfield(L, -2, "names");
+  push_numbers(L, tr->t, tr->n);
+  lua_setfield(L, -2, "t");
+  push_numbers(L, tr->x, tr->n * tr->nx);
+  lua_setfield(L, -2, "x");
+  lua_createtable(L, (int)tr->nev, 0);
+  for (long e = 0; e < tr->nev; e++) {
+    const wg_ode_event *v = &tr->ev[e];
+    lua_createtable(L, 0, 5);
+    lua_pushnumber(L, v->t);
+    lua_setfield(L, -2, "t");
+    lua_pushinteger(L, v->index + 1); /* 0: the Poincare section */
+    lua_setfield(L, -2, "index");
+    lua_pushinteger(L, v->dir);
+    lua_setfield(L, -2, "dir");
+    lua_pushinteger(L, v->pos + 1); /* 0: not in the output */
+    lua_setfield(L, -2, "pos");
+    push_numbers(L, tr->ex + e * tr->nx, tr->nx);
+    lua_setfield(L, -2, "x");
+    lua_rawseti(L, -2, e + 1);
+  }
+  lua_setfield(L, -2, "events");
+  push_stats(L, &tr->stats);
+  lua_setfield(L, -2, "stats");
+  lua_pushstring(L, status_word(tr->status));
+  lua_setfield(L, -2, "status");
+  lua_pushinteger(L, (lua_Integer)tr->status);
+  lua_setfield(L, -2, "code");
+  lua_pushstring(L, tr->reason);
+  lua_setfield(L, -2, "reason");
+  return 1;
+}
+
+/* t.key as an integer in [lo, hi] (absent: def); the message names the field. */
+static long tab_integer(lua_State *L, int t, const char *key, long def, long lo, long hi,
+                        const char *fn) {
+  int ty = lua_getfield(L, t, key);
+  long v = def;
+  if (ty != LUA_TNIL) {
+    if (!lua_isinteger(L, -1))
+      wg_error(L, fn, "field '%s' must be an integer, got %s", key,
+               ty == LUA_TNUMBER ? lua_tostring(L, -1) : luaL_typename(L, -1));
+    lua_Integer x = lua_tointeger(L, -1);
+    if (x < lo || x > hi)
+      wg_error(L, fn, "field '%s' must be in [%ld, %ld], got %lld", key, lo, hi, (long long)x);
+    v = (long)x;
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
+/* wagner.ode.from_table(t) -> Trajectory, from the form Trajectory:to_table gives. */
+static int ode_from_table(lua_State *L) {
+  const char *fn = "wagner.ode.from_table";
+  wg_checknargs(L, 1, fn);
+  if (!lua_istable(L, 1)) return wg_argerr(L, fn, 1, "table expected, got %s", luaL_typename(L, 1));
+  lua_settop(L, 1);
+  if (lua_getfield(L, 1, "format") != LUA_TSTRING || strcmp(lua_tostring(L, -1), "wagner.Trajectory") != 0)
+    return wg_error(L, fn, "field 'format' must be \"wagner.Trajectory\" (not a trajectory)");
+  lua_pop(L, 1);
+  long version = tab_integer(L, 1, "version", 0, 1, 1, fn);
+  (void)version;
+  int nx = (int)tab_integer(L, 1, "nx", 0, 1, 1000000, fn);
+  int ncoord = (int)tab_integer(L, 1, "ncoord", 0, 0, nx, fn);
+  int n, nxx;
+  lua_getfield(L, 1, "t");
+  const double *t = wg_checknumbers(L, -1, "t", &n, fn); /* 3 */
+  lua_getfield(L, 1, "x");
+  const double *x = wg_checknumbers(L, -1, "x", &nxx, fn); /* 5 */
+  if ((long)nxx != (long)n * nx)
+    return wg_error(L, fn, "x has %d numbers, but %d points of %d states need %ld", nxx, n, nx,
+                    (long)n * nx);
+  int names = 0;
+  if (lua_getfield(L, 1, "names") == LUA_TTABLE && luaL_len(L, -1) > 0) { /* 6 */
+    int nt = lua_gettop(L);
+    if ((int)luaL_len(L, nt) != nx)
+      return wg_error(L, fn, "names has %d entries, but there are %d states", (int)luaL_len(L, nt), nx);
+    lua_createtable(L, nx, 0); /* a plain copy: the trajectory keeps it */
+    for (int i = 1; i <= nx; i++) {
+      if (lua_geti(L, nt, i) != LUA_TSTRING)
+        return wg_error(L, fn, "names[%d] must be a string, got %s", i, luaL_typename(L, -1));
+      lua_rawseti(L, -2, i);
+    }
+    names = lua_gettop(L);
+  }
+  l_Traj *u = newtraj(L, nx, fn);
+  int ti = lua_gettop(L);
+  if (names) {
+    lua_pushvalue(L, names);
+    lua_setiuservalue(L, ti, TUV_NAMES);
+  }
+  lua_pushinteger(L, ncoord);
+  lua_setiuservalue(L, ti, TUV_INFO);
+  wg_traj *tr = u->core;
+  wg_err err;
+  for (int k = 0; k < n; k++)
+    if (wg_traj_push(tr, t[k], x + (size_t)k * nx, &err) != WG_OK) return wg_raise(L, fn, &err);
+  if (lua_getfield(L, 1, "events") == LUA_TTABLE) {
+    int et = lua_gettop(L);
+    long ne = (long)luaL_len(L, et);
+    for (long e = 1; e <= ne; e++) {
+      if (lua_geti(L, et, e) != LUA_TTABLE)
+        return wg_error(L, fn, "events[%ld] must be a table, got %s", e, luaL_typename(L, -1));
+      int ev = lua_gettop(L);
+      wg_ode_event v;
+      if (lua_getfield(L, ev, "t") != LUA_TNUMBER)
+        return wg_error(L, fn, "events[%ld].t must be a number", e);
+      v.t = lua_tonumber(L, -1);
+      lua_pop(L, 1);
+      v.index = (int)tab_integer(L, ev, "index", 0, 0, 1000000, fn) - 1;
+      v.dir = (int)tab_integer(L, ev, "dir", 0, -1, 1, fn);
+      v.pos = tab_integer(L, ev, "pos", 0, 0, n, fn) - 1;
+      int m;
+      lua_getfield(L, ev, "x");
+      const double *xe = wg_checknumbers(L, -1, "events[].x", &m, fn);
+      if (m != nx) return wg_error(L, fn, "events[%ld].x has %d numbers, expected %d", e, m, nx);
+      if (wg_traj_push_event(tr, &v, xe, &err) != WG_OK) return wg_raise(L, fn, &err);
+      lua_settop(L, et);
+    }
+  }
+  lua_settop(L, ti);
+  if (lua_getfield(L, 1, "stats") == LUA_TTABLE) {
+    int st = lua_gettop(L);
+    wg_ode_stats *S = &tr->stats;
+    const struct { const char *k; long *v; } f[] = {
+        {"steps", &S->steps}, {"rejected", &S->rejected}, {"fevals", &S->fevals},
+        {"jevals", &S->jevals}, {"lu", &S->lu}, {"newton_fails", &S->newton_fails},
+        {"events", &S->events}};
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+      *f[i].v = tab_integer(L, st, f[i].k, 0, 0, 0x7fffffffL, fn);
+  }
+  lua_settop(L, ti);
+  tr->status = (wg_status)tab_integer(L, 1, "code", 0, -1000, 1000, fn);
+  if (lua_getfield(L, 1, "reason") == LUA_TSTRING)
+    snprintf(tr->reason, sizeof tr->reason, "%s", lua_tostring(L, -1));
+  lua_settop(L, ti);
+  return 1;
+}
+
+/* }====================================================================== */
+
 static const luaL_Reg traj_methods[] = {
     {"size", traj_size},     {"times", traj_times}, {"states", traj_states}, {"get", traj_get},
     {"at", traj_at},         {"last", traj_last},   {"events", traj_events}, {"stats", traj_stats},
-    {"status", traj_status}, {"names", traj_names}, {"csv", traj_csv},       {"close", traj_gc},
-    {"lco", traj_lco},       {"spectrum", traj_spectrum}, {NULL, NULL}};
+    {"status", traj_status}, {"names", traj_names}, {"close", traj_gc},
+    {"lco", traj_lco},       {"spectrum", traj_spectrum}, {"to_table", traj_to_table},
+    {NULL, NULL}};
 
 static const luaL_Reg ode_obj_methods[] = {
     {"init", ode_init},   {"advance", ode_advance}, {"time", ode_time}, {"state", ode_state},
@@ -1063,30 +1111,8 @@ static const luaL_Reg ode_obj_methods[] = {
 
 static const luaL_Reg ode_funcs[] = {{"solve", ode_solve}, {"new", ode_new},
                                      {"dde", ode_dde},     {"methods", ode_methods_list},
-                                     {"interrupted", ode_interrupted}, {NULL, NULL}};
-
-static void newtype(lua_State *L, const char *mt, const luaL_Reg *methods, lua_CFunction gc,
-                    lua_CFunction tostr, lua_CFunction len, int core, const char *field) {
-  luaL_newmetatable(L, mt);
-  lua_pushcfunction(L, gc);
-  lua_setfield(L, -2, "__gc");
-  lua_pushcfunction(L, gc);
-  lua_setfield(L, -2, "__close");
-  if (tostr) {
-    lua_pushcfunction(L, tostr);
-    lua_setfield(L, -2, "__tostring");
-  }
-  if (len) {
-    lua_pushcfunction(L, len);
-    lua_setfield(L, -2, "__len");
-  }
-  lua_newtable(L);
-  luaL_setfuncs(L, methods, 0);
-  lua_pushvalue(L, -1);
-  lua_setfield(L, -3, "__index");
-  lua_setfield(L, core, field);
-  lua_pop(L, 1);
-}
+                                     {"interrupted", ode_interrupted}, {"from_table", ode_from_table},
+                                     {NULL, NULL}};
 
 static int ode_tostring(lua_State *L) {
   l_Ode *o = (l_Ode *)luaL_checkudata(L, 1, WG_ODE_MT);
@@ -1097,14 +1123,16 @@ static int ode_tostring(lua_State *L) {
 
 void wg_open_ode(lua_State *L, int core) {
   core = lua_absindex(L, core);
-  newtype(L, WG_TRAJ_MT, traj_methods, traj_gc, traj_tostring, traj_len, core, "Trajectory");
-  newtype(L, WG_ODE_MT, ode_obj_methods, ode_gc, ode_tostring, NULL, core, "Ode");
+  const luaL_Reg traj_meta[] = {{"__gc", traj_gc}, {"__close", traj_gc},
+                                 {"__tostring", traj_tostring}, {"__len", traj_len}, {NULL, NULL}};
+  const luaL_Reg ode_meta[] = {{"__gc", ode_gc}, {"__close", ode_gc},
+                                {"__tostring", ode_tostring}, {NULL, NULL}};
+  wg_newtype(L, WG_TRAJ_MT, traj_methods, traj_meta);
+  lua_setfield(L, core, "Trajectory");
+  wg_newtype(L, WG_ODE_MT, ode_obj_methods, ode_meta);
+  lua_setfield(L, core, "Ode");
   luaL_newlib(L, ode_funcs);
   lua_setfield(L, core, "ode");
-  luaL_newmetatable(L, "wagner.ResultBox");
-  lua_pushcfunction(L, cbox_gc);
-  lua_setfield(L, -2, "__gc");
-  lua_pop(L, 1);
   lua_createtable(L, 0, 2);
   lua_pushcfunction(L, sig_spectrum);
   lua_setfield(L, -2, "spectrum");

@@ -92,6 +92,45 @@ double wg_optnumber(lua_State *L, int idx, const char *key, double def, const ch
 /* opt.key as integer (absent -> def). */
 lua_Integer wg_optinteger(lua_State *L, int idx, const char *key, lua_Integer def, const char *fname);
 
+/* ---- userdata types and scratch ------------------------------------------------------------ */
+
+/* Registers the userdata type `name` ("wagner.<Type>") the way liolib builds file handles:
+ * luaL_newmetatable, the metamethods `meta` (may be NULL), and a methods table (`methods`, may
+ * be NULL) as __index unless `meta` sets its own __index. Leaves the methods table on the stack
+ * (for core.<Type>). */
+void wg_newtype(lua_State *L, const char *name, const luaL_Reg *methods, const luaL_Reg *meta);
+/* The userdata of type `name` at idx (luaL_testudata), refusing anything else ("<name>
+ * expected, got <type>") and a released object ("attempt to use a closed <name>"). A type
+ * checked this way starts with a pointer to the C object it owns, NULL once released. */
+void *wg_checkobj(lua_State *L, int idx, const char *name, const char *fname);
+/* The owned-object pointer of a userdata checked by wg_checkobj (NULL when released). */
+#define WG_OBJ(ud) (*(void **)(ud))
+
+/* One scratch box, like lauxlib's: a userdata owning a malloc'd C object (freed by `fr` in
+ * __gc and __close), so a Lua error while C holds the object cannot leak it. Push the box first,
+ * then let the C call fill box->p; wg_box_free frees it early (safe twice). */
+typedef struct wg_box {
+  void *p;
+  void (*fr)(void *);
+} wg_box;
+wg_box *wg_pushbox(lua_State *L, void (*fr)(void *));
+void wg_box_free(wg_box *b);
+/* Pushes a box holding `bytes` of zeroed malloc'd memory and returns it (raises on no memory). */
+void *wg_pushscratch(lua_State *L, size_t bytes, const char *fname);
+
+/* ---- the one callback trampoline (Lua functions called from C solvers) -------------------- */
+
+/* Calls the function below the nargs arguments on top of the stack under lua_pcall with a
+ * traceback handler (a string error gets the callback's traceback; another error object
+ * travels unchanged). Returns 1 with nres results pushed, or 0 with the error object on top,
+ * for the caller to store and re-raise once C state is clean. Used by the Lua vector fields
+ * (l_system.c) and the delay equations (l_ode.c). */
+int wg_cb_pcall(lua_State *L, int nargs, int nres);
+/* Reads m x n numbers (n == 1: a vector) from the callback result on top (a real Matrix, a list,
+ * a list of rows, or a number when m * n == 1) into out (column-major) and pops it; a wrong
+ * result is a WG_EDIM / WG_ECALLBACK status naming the function `key`. */
+wg_status wg_cb_read(lua_State *L, const char *key, double *out, int m, int n, wg_err *err);
+
 /* ---- progress on a terminal --------------------------------------------------------------- */
 
 /* A progress line on stderr for long C computations: nothing during the first half second,
