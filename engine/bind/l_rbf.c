@@ -236,155 +236,25 @@ static int rbf_train(lua_State *L) {
   return 1;
 }
 
-static double rms_diff(const wg_mat *P, const wg_mat *Y, double *maxe) {
-  double e = 0.0, mx = 0.0;
-  for (int k = 0; k < Y->n; k++)
-    for (int i = 0; i < Y->m; i++) {
-      double d = WG_AT(P, i, k) - WG_AT(Y, i, k);
-      e += d * d;
-      if (fabs(d) > mx) mx = fabs(d);
-    }
-  *maxe = mx;
-  return sqrt(e / ((double)Y->m * Y->n));
-}
-
-/* wagner.rbf.centre_sweep(X, Y, opts) -> list of {centres =, train_rms =, val_rms =, ...} */
-static int rbf_centre_sweep(lua_State *L) {
-  const char *fn = "wagner.rbf.centre_sweep";
-  static const char *const allowed[] = {"counts", "method",      "Xval",         "Yval",
-                                        "sigma",  "sigma_scale", "lambda",       "rcond",
-                                        "bias",   "normalize",   "seed",         "kmeans_maxit",
-                                        "keep",   "progress",    "sigma_scales", NULL};
-  wg_checknargs(L, 3, fn);
-  lua_settop(L, 3); /* opts stays at 3 whatever checkdata pushes */
-  wg_mat *X = checkdata(L, 1, fn, "X", 0);
-  wg_mat *Y = checkdata(L, 2, fn, "Y", 0);
-  if (Y->m != X->m) wg_argerr(L, fn, 2, "Y has %d rows, X has %d", Y->m, X->m);
-  if (!lua_istable(L, 3))
-    wg_argerr(L, fn, 3, "options table {counts = {...}, ...} expected, got %s",
-              luaL_typename(L, 3));
-  wg_checkoptions(L, 3, fn, allowed);
-  wg_rbf_opts o;
-  int given;
-  wg_rbf_read_opts(L, 3, fn, &o, &given);
-  if (!given) o.method = WG_RBF_KMEANS;
-  if (o.method == WG_RBF_ALL)
-    wg_error(L, fn,
-             "method \"all\" has one centre per sample; sweep \"random\", \"kmeans\" or "
-             "\"ols\"");
-  int keep = wg_optbool(L, 3, "keep", 0, fn);
-  int want_progress = wg_optbool(L, 3, "progress", 1, fn);
-  int n = X->m;
-  /* the centre counts */
-  if (lua_getfield(L, 3, "counts") != LUA_TTABLE)
-    wg_error(L, fn, "option 'counts' (a list of centre counts) is needed, got %s",
-             luaL_typename(L, -1));
-  int ct = lua_gettop(L);
-  int nc = (int)luaL_len(L, ct);
-  if (nc < 1) wg_error(L, fn, "option 'counts' is empty");
-  int *counts = (int *)lua_newuserdatauv(L, (size_t)nc * sizeof(int), 0);
-  for (int c = 0; c < nc; c++) {
-    lua_geti(L, ct, c + 1);
-    int isint = 0;
-    lua_Integer v = lua_tointegerx(L, -1, &isint);
-    if (!isint || lua_type(L, -1) != LUA_TNUMBER)
-      wg_error(L, fn, "counts[%d] must be an integer, got %s", c + 1,
-               lua_type(L, -1) == LUA_TNUMBER ? "a non-integer number" : luaL_typename(L, -1));
-    if (v < 1 || v > n)
-      wg_error(L, fn, "counts[%d] = %lld; it must be in [1, %d] (the number of samples)", c + 1,
-               (long long)v, n);
-    counts[c] = (int)v;
-    lua_pop(L, 1);
+/* core.rbf.check_data(fname, what, argn, v) -> Matrix: the data check and conversion of train,
+ * for the Lua functions that take data sets (wagner.rbf.centre_sweep). argn > 0 names a
+ * positional argument ("bad argument #argn: ..."), argn = 0 an option field ("option 'what'"). */
+static int rbf_check_data(lua_State *L) {
+  char fn[96], what[32];
+  snprintf(fn, sizeof fn, "%s", luaL_checkstring(L, 1));
+  snprintf(what, sizeof what, "%s", luaL_checkstring(L, 2));
+  int argn = (int)luaL_checkinteger(L, 3);
+  luaL_argcheck(L, argn >= 0 && argn <= 16, 3, "argument number out of range");
+  lua_settop(L, argn > 4 ? argn : 4);
+  int idx = 4;
+  if (argn > 0) { /* the value sits at its argument's slot, so messages number it right */
+    lua_pushvalue(L, 4);
+    lua_replace(L, argn);
+    idx = argn;
   }
-  /* the spread factors (one pass per factor; default the single sigma_scale) */
-  int nsc = 1;
-  double *scales = NULL;
-  if (lua_getfield(L, 3, "sigma_scales") != LUA_TNIL) {
-    if (lua_getfield(L, 3, "sigma_scale") != LUA_TNIL || lua_getfield(L, 3, "sigma") != LUA_TNIL)
-      wg_error(L, fn, "give 'sigma_scales' or one of 'sigma_scale', 'sigma', not both");
-    lua_pop(L, 2);
-    scales = wg_checknumbers(L, -1, "sigma_scales", &nsc, fn);
-    if (nsc < 1) wg_error(L, fn, "option 'sigma_scales' is empty");
-    for (int k = 0; k < nsc; k++)
-      if (!(scales[k] > 0.0))
-        wg_error(L, fn, "sigma_scales[%d] = %g; it must be > 0", k + 1, scales[k]);
-  }
-  /* validation data */
-  wg_mat *Xv = NULL, *Yv = NULL, *Pv = NULL;
-  int hx = lua_getfield(L, 3, "Xval") != LUA_TNIL;
-  int xvi = lua_gettop(L);
-  int hy = lua_getfield(L, 3, "Yval") != LUA_TNIL;
-  int yvi = lua_gettop(L);
-  if (hx != hy) wg_error(L, fn, "give both 'Xval' and 'Yval', or neither");
-  if (hx) {
-    Xv = checkdata(L, xvi, fn, "Xval", 1);
-    Yv = checkdata(L, yvi, fn, "Yval", 1);
-    if (Xv->n != X->n) wg_error(L, fn, "option 'Xval' has %d columns, X has %d", Xv->n, X->n);
-    if (Yv->n != Y->n) wg_error(L, fn, "option 'Yval' has %d columns, Y has %d", Yv->n, Y->n);
-    if (Yv->m != Xv->m) wg_error(L, fn, "option 'Yval' has %d rows, 'Xval' has %d", Yv->m, Xv->m);
-    Pv = wg_newmat(L, Yv->m, Yv->n, WG_REAL, fn);
-  }
-  lua_createtable(L, nc * nsc, 0);
-  int res = lua_gettop(L);
-  wg_progress ps;
-  int show = wg_progress_start(&ps, fn) && want_progress;
-  int ntot = nc * nsc;
-  for (int r = 0; r < ntot; r++) {
-    int c = r / nsc;
-    if (scales != NULL) o.sigma_scale = scales[r % nsc];
-    if (wg_interrupted()) {
-      if (show) wg_progress_end(&ps);
-      return wg_error(L, fn, "interrupted after %d of %d networks", r, ntot);
-    }
-    if (show)
-      wg_progress_show(&ps, "%d centres, sigma_scale %.3g (%d of %d)", counts[c], o.sigma_scale,
-                       r + 1, ntot);
-    o.ncentres = counts[c];
-    l_RBF *p = newrbf(L);
-    int pidx = lua_gettop(L);
-    wg_err err;
-    wg_err_clear(&err);
-    wg_status st = wg_rbf_train(&p->core, X, Y, &o, &err);
-    if (st == WG_OK && Pv != NULL) st = wg_rbf_eval_many(p->core, Xv, Pv, &err);
-    if (st != WG_OK) {
-      if (show) wg_progress_end(&ps);
-      if (st == WG_EINTR) return wg_error(L, fn, "interrupted after %d of %d networks", r, ntot);
-      return wg_error(L, fn, "%d centres: %s", counts[c],
-                      strncmp(err.msg, "rbf: ", 5) == 0 ? err.msg + 5 : err.msg);
-    }
-    wg_rbf_info info;
-    wg_rbf_get_info(p->core, &info);
-    lua_createtable(L, 0, 8);
-    lua_pushinteger(L, counts[c]);
-    lua_setfield(L, -2, "centres");
-    lua_pushnumber(L, info.train_rms);
-    lua_setfield(L, -2, "train_rms");
-    if (Pv != NULL) {
-      double mx, r = rms_diff(Pv, Yv, &mx);
-      lua_pushnumber(L, r);
-      lua_setfield(L, -2, "val_rms");
-      lua_pushnumber(L, mx);
-      lua_setfield(L, -2, "val_max");
-    }
-    lua_pushnumber(L, info.sigma);
-    lua_setfield(L, -2, "sigma");
-    if (o.sigma == 0.0) { /* the default rule, scaled */
-      lua_pushnumber(L, o.sigma_scale);
-      lua_setfield(L, -2, "sigma_scale");
-    }
-    lua_pushinteger(L, info.rank);
-    lua_setfield(L, -2, "rank");
-    if (keep) {
-      lua_pushvalue(L, pidx);
-      lua_setfield(L, -2, "net");
-    } else {
-      wg_rbf_free(p->core); /* give the memory back now rather than at the next collection */
-      p->core = NULL;
-    }
-    lua_rawseti(L, res, r + 1);
-    lua_settop(L, res);
-  }
-  if (show) wg_progress_end(&ps);
+  int top = lua_gettop(L);
+  checkdata(L, idx, fn, what, argn == 0);
+  if (lua_gettop(L) == top) lua_pushvalue(L, idx);
   return 1;
 }
 
@@ -876,7 +746,7 @@ static const luaL_Reg rbf_meta[] = {{"__index", NULL},
                                     {NULL, NULL}};
 
 static const luaL_Reg rbf_funcs[] = {{"train", rbf_train},
-                                     {"centre_sweep", rbf_centre_sweep},
+                                     {"check_data", rbf_check_data},
                                      {"from_table", rbf_from_table},
                                      {NULL, NULL}};
 

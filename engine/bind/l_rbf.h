@@ -1,5 +1,5 @@
 /* The wagner.RBF userdata: owns one wg_rbf (wagner/rbf.h), a trained Gaussian RBF network.
- * Module functions live in core.rbf (wagner.rbf.train, centre_sweep, from_table; save/load are
+ * Module functions live in core.rbf (wagner.rbf.train, from_table; centre_sweep, sweep, save/load are
  * added in Lua by lua/wagner/rbf.lua), methods in core.RBF (also the metatable's __index).
  *
  * For other bindings that own or serialise a network (the NARX ROM):
@@ -38,7 +38,7 @@ wg_rbf *wg_rbf_from_table_at(lua_State *L, int idx, const char *fname);
  * ones, raising "<fname>: option 'x' ..." for bad values; *given says whether method was given. */
 void wg_rbf_read_opts(lua_State *L, int idx, const char *fname, wg_rbf_opts *o, int *given);
 
-/* Registers core.rbf (train, centre_sweep, from_table) and core.RBF (the methods). */
+/* Registers core.rbf (train, from_table, check_data) and core.RBF (the methods). */
 void wg_open_rbf(lua_State *L, int core);
 
 #endif

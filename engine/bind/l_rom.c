@@ -393,26 +393,10 @@ static int l_loads_drive(lua_State *L) {
   wg_mat *F = wg_newmat(L, Q->m, nf, WG_REAL, fn);
   wg_mat *R = wg_newmat(L, Q->m, nq, WG_REAL, fn); /* the rates used */
   double *w = lua_newuserdatauv(L, sizeof(double) * (size_t)(2 * nq + nf), 0);
-  double *q = w, *qd = w + nq, *f = qd + nq, ds = p->iface.ds;
-  for (int i = 0; i < nq; i++) q[i] = WG_AT(Q, 0, i);
   wg_err err;
-  if (p->iface.reset(p->iface.ctx, q, &err) != WG_OK) return wg_raise(L, fn, &err);
-  int N = Q->m;
-  for (int k = 0; k < N; k++) {
-    for (int i = 0; i < nq; i++) {
-      q[i] = WG_AT(Q, k, i);
-      if (Qd) qd[i] = WG_AT(Qd, k, i);
-      else if (k == 0)
-        qd[i] = (-3.0 * WG_AT(Q, 0, i) + 4.0 * WG_AT(Q, 1, i) - WG_AT(Q, 2, i)) / (2.0 * ds);
-      else if (k == N - 1)
-        qd[i] = (3.0 * WG_AT(Q, k, i) - 4.0 * WG_AT(Q, k - 1, i) + WG_AT(Q, k - 2, i)) / (2.0 * ds);
-      else
-        qd[i] = (WG_AT(Q, k + 1, i) - WG_AT(Q, k - 1, i)) / (2.0 * ds);
-    }
-    if (p->iface.step(p->iface.ctx, q, qd, f, &err) != WG_OK) return wg_raise(L, fn, &err);
-    for (int j = 0; j < nf; j++) WG_AT(F, k, j) = f[j];
-    for (int i = 0; i < nq; i++) WG_AT(R, k, i) = qd[i];
-  }
+  wg_status st = Qd ? wg_mat_copy(R, Qd, &err) : wg_rom_rates(Q, p->iface.ds, R, &err);
+  if (st == WG_OK) st = wg_loads_drive(&p->iface, Q, R, F, w, &err);
+  if (st != WG_OK) return wg_raise(L, fn, &err);
   lua_pop(L, 1);
   return 2;
 }

@@ -540,24 +540,24 @@ function rom.train(o)
   elseif type(o.linear) == "boolean" then linears = { o.linear }
   else err(fn, "option 'linear' must be true, false or \"auto\", got %s", tostring(o.linear)) end
   local best, bestnet, rep = math.huge, nil, { candidates = {} }
-  local tty = o.progress ~= false and core.stderr_isatty()
-  local total, done = #sigmas * #linears, 0
+  local cands = {}
   for _, lin in ipairs(linears) do
-    for _, sg in ipairs(sigmas) do
-      local net = fit(sg, lin)
+    for _, sg in ipairs(sigmas) do cands[#cands + 1] = { sigma = sg, linear = lin } end
+  end
+  require("wagner.rbf").sweep { fn = fn, candidates = cands, progress = o.progress,
+    label = function(c) return string.format("sigma %s, linear %s", tostring(c.sigma or "seed"), tostring(c.linear)) end,
+    fit = function(c) return fit(c.sigma, c.linear) end,
+    score = function(net, c)
       local e = score(net)
-      rep.candidates[#rep.candidates + 1] = { sigma = net:info().sigma, linear = lin, error = e }
+      local row = { sigma = net:info().sigma, linear = c.linear, error = e }
+      rep.candidates[#rep.candidates + 1] = row
       if e < best or bestnet == nil then
         if bestnet then bestnet:close() end
-        best, bestnet, rep.sigma, rep.linear = e, net, net:info().sigma, lin
-      else
-        net:close()
+        best, bestnet, rep.sigma, rep.linear = e, net, row.sigma, c.linear
+        return { keep_net = true }
       end
-      done = done + 1
-      if tty then io.stderr:write(string.format("\r%s: candidate %d of %d", fn, done, total)) end
-    end
-  end
-  if tty then io.stderr:write("\r" .. string.rep(" ", 50) .. "\r") end
+      return {}
+    end }
   rep.error = best
   -- what the network came from, saved with it by NARX:save (metadata.training)
   local sources = {}

@@ -88,6 +88,17 @@ wg_status wg_loads_lb_new(wg_loads_lb **out, wg_loads *ld, const struct wg_lb_pa
                           double alpha_mean, double ds, wg_err *err);
 void wg_loads_lb_free(wg_loads_lb *l);
 
+/* ---- forced motion --------------------------------------------------------------------- */
+
+/* dq/ds of the rows of Q (N x nq, N >= 3, rows at the step ds) by second-order differences
+ * (central inside, one-sided at both ends), into R (N x nq, the caller's). */
+wg_status wg_rom_rates(const wg_mat *Q, double ds, wg_mat *R, wg_err *err);
+/* The load solver driven by the prescribed motion: reset at Q's first row, then one step per
+ * row with the rates Qd (N x nq), loads into F (N x nf). work holds 2 nq + nf doubles. Polls
+ * wg_interrupted() every 1024 steps (WG_EINTR). */
+wg_status wg_loads_drive(wg_loads *ld, const wg_mat *Q, const wg_mat *Qd, wg_mat *F, double *work,
+                         wg_err *err);
+
 /* ---- typical section structure --------------------------------------------------------- */
 
 typedef struct wg_rom_section {

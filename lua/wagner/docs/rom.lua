@@ -29,6 +29,13 @@ count-major order (not with sigma or sigma_scale). keep = true puts each network
 (row.net); otherwise each is freed once measured. Other options as wagner.rbf.train. A progress
 line is shown on a terminal for long sweeps (progress = false: none); Ctrl-C stops between
 trainings and inside the k-means and OLS loops, with an error naming how many were done.]] },
+  { name = "wagner.rbf.sweep", sig = "rows = wagner.rbf.sweep{candidates = {...}, fit = function(c) -> net, score = function(net, c) -> row, keep =, progress =, label =, fn =}",
+    summary = "The one candidate loop of network training (wagner.rbf.centre_sweep and wagner.rom.train run on it): for each candidate, fit a network, score it into a row, keep or close the network.",
+    text = [[fit(c) returns a network (wagner.RBF or wagner.NARX); score(net, c) returns the row for it.
+keep = true stores each network in its row (row.net); otherwise it is closed once scored, unless
+score returns a row with keep_net = true (a best-so-far the caller tracks). A progress line
+"<fn>: <label(c)> (i of n)" is shown on a terminal (progress = false: none). A fit interrupted by
+Ctrl-C raises "<fn>: interrupted after k of n networks"; another failure is raised unchanged.]] },
   { name = "wagner.rbf.from_table", sig = "net = wagner.rbf.from_table(t)",
     summary = "Rebuilds a network from its plain-table form (RBF:to_table, format \"wagner-rbf\", version 1), checking the format, the version and every field, size and value.",
     text = [[Refuses a newer version, a missing or unknown field, wrong array lengths (the message gives
