@@ -5,8 +5,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "l_model.h"
 #include "l_rbf.h"
+#include "l_system.h"
 #include "l_util.h"
+#include "wagner/couple.h"
 #include "wagner/lb.h"
 #include "wagner/ode.h"
 #include "wagner/rom.h"
@@ -414,40 +417,6 @@ static int loads_tostring(lua_State *L) {
 
 /* {====================================================================== structure, coupling */
 
-static void read_section(lua_State *L, int idx, wg_rom_section *s, const char *fn) {
-  luaL_checktype(L, idx, LUA_TTABLE);
-  static const char *const allowed[] = {"mu", "a", "x_alpha", "r_alpha", "omega_ratio", "zeta_h",
-                                        "zeta_alpha", NULL};
-  wg_checkoptions(L, idx, fn, allowed);
-  static const char *const req[] = {"mu", "a", "x_alpha", "r_alpha", "omega_ratio"};
-  for (int i = 0; i < 5; i++) {
-    if (lua_getfield(L, idx, req[i]) == LUA_TNIL) wg_argerr(L, fn, idx, "field '%s' is required", req[i]);
-    lua_pop(L, 1);
-  }
-  s->mu = wg_optnumber(L, idx, "mu", 0, fn);
-  s->a = wg_optnumber(L, idx, "a", 0, fn);
-  s->x_alpha = wg_optnumber(L, idx, "x_alpha", 0, fn);
-  s->r_alpha = wg_optnumber(L, idx, "r_alpha", 0, fn);
-  s->omega_ratio = wg_optnumber(L, idx, "omega_ratio", 0, fn);
-  s->zeta_h = wg_optnumber(L, idx, "zeta_h", 0, fn);
-  s->zeta_alpha = wg_optnumber(L, idx, "zeta_alpha", 0, fn);
-}
-
-/* rom.section_matrices(section, vstar) -> A (4x4), B (4x2), N (4x2) */
-static int l_section_matrices(lua_State *L) {
-  const char *fn = "wagner.rom.section_matrices";
-  wg_checknargs(L, 2, fn);
-  wg_rom_section s;
-  read_section(L, 1, &s, fn);
-  double v = luaL_checknumber(L, 2);
-  wg_mat *A = wg_newmat(L, 4, 4, WG_REAL, fn);
-  wg_mat *B = wg_newmat(L, 4, 2, WG_REAL, fn);
-  wg_mat *N = wg_newmat(L, 4, 2, WG_REAL, fn);
-  wg_err err;
-  if (wg_rom_section_matrices(&s, v, A, B, N, &err) != WG_OK) return wg_raise(L, fn, &err);
-  return 3;
-}
-
 typedef struct couple_prog {
   wg_progress ps;
 } couple_prog;
@@ -457,43 +426,17 @@ static void couple_progress(void *ud, long step, long nsteps) {
   wg_progress_show(&c->ps, "step %ld of %ld (%.0f%%)", step, nsteps, 100.0 * (double)step / (double)nsteps);
 }
 
-/* the springs table at idx: a list of nq tables {[p] = coefficient}, p = 2..5 (missing ones zero)
- * into c (nq x 4) */
-static void read_springs(lua_State *L, int idx, int nq, double *c, const char *fn) {
-  for (int i = 0; i < 4 * nq; i++) c[i] = 0.0;
-  lua_pushnil(L);
-  while (lua_next(L, idx)) {
-    if (!lua_isinteger(L, -2) || lua_tointeger(L, -2) < 1 || lua_tointeger(L, -2) > nq)
-      wg_argerr(L, fn, 1, "field 'springs' must be a list of at most %d coordinate tables, got key %s", nq,
-                luaL_tolstring(L, -2, NULL));
-    int i = (int)lua_tointeger(L, -2) - 1;
-    if (!lua_istable(L, -1))
-      wg_argerr(L, fn, 1, "springs[%d] must be a table {[power] = coefficient}, got %s", i + 1, luaL_typename(L, -1));
-    int t = lua_gettop(L);
-    lua_pushnil(L);
-    while (lua_next(L, t)) {
-      lua_Integer pw = lua_isinteger(L, -2) ? lua_tointeger(L, -2) : 0;
-      if (pw < 2 || pw > 5)
-        wg_argerr(L, fn, 1, "springs[%d]: powers must be integers 2..5, got %s", i + 1, luaL_tolstring(L, -2, NULL));
-      double v = lua_tonumber(L, -1);
-      if (!lua_isnumber(L, -1) || !isfinite(v))
-        wg_argerr(L, fn, 1, "springs[%d][%d] must be a finite number, got %s", i + 1, (int)pw, luaL_tolstring(L, -1, NULL));
-      c[4 * i + (pw - 2)] = v;
-      lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-  }
-}
+static int push_rows(lua_State *L, wg_traj *tr, int ti, const double *X, const double *F, long done, int nx,
+                     int nf, double ds, wg_status st, wg_err *err, const char *fn);
 
-/* rom.couple{A =, B =, loads =, x0 =, steps =, names =, N =, springs =, progress =} -> Trajectory
- * on s with the states followed by the loads; partial records are kept on Ctrl-C (the
- * trajectory's status says interrupted). */
+/* rom.couple{A =, B =, loads =, x0 =, steps =, names =, progress =} -> Trajectory on s with the
+ * states followed by the loads; partial records are kept on Ctrl-C (the trajectory's status
+ * says interrupted). A structure given as raw matrices; a wg_model couples by couple_model. */
 static int l_couple(lua_State *L) {
   const char *fn = "wagner.rom.couple";
   wg_checknargs(L, 1, fn);
   luaL_checktype(L, 1, LUA_TTABLE);
-  static const char *const allowed[] = {"A", "B", "loads", "x0", "steps", "names", "N", "springs",
-                                        "progress", NULL};
+  static const char *const allowed[] = {"A", "B", "loads", "x0", "steps", "names", "progress", NULL};
   wg_checkoptions(L, 1, fn, allowed);
   lua_getfield(L, 1, "A");
   wg_mat *A = wg_testmat(L, -1);
@@ -526,20 +469,6 @@ static int l_couple(lua_State *L) {
       return wg_argerr(L, fn, 1, "field 'names' must name the %d states and %d loads (%d names), got %d", nx,
                        nf, nx + nf, (int)luaL_len(L, names));
   }
-  wg_couple_opts co = {NULL, NULL, NULL, NULL};
-  lua_getfield(L, 1, "springs");
-  int si = lua_gettop(L);
-  lua_getfield(L, 1, "N");
-  wg_mat *Nm = wg_testmat(L, -1);
-  if (!lua_isnil(L, si)) {
-    if (!lua_istable(L, si)) return wg_argerr(L, fn, 1, "field 'springs' must be a table, got %s", luaL_typename(L, si));
-    if (Nm == NULL) return wg_argerr(L, fn, 1, "field 'springs' needs N (states x coordinates, from section_matrices)");
-    if (Nm->kind != WG_REAL || Nm->m != nx || Nm->n != nq)
-      return wg_argerr(L, fn, 1, "N must be %dx%d (states x coordinates), got %dx%d", nx, nq, Nm->m, Nm->n);
-    double *c = lua_newuserdatauv(L, sizeof(double) * 4 * (size_t)nq, 0);
-    read_springs(L, si, nq, c, fn);
-    co.N = Nm, co.springs = c;
-  }
   int showprog = wg_optbool(L, 1, "progress", 1, fn);
   size_t nrow = (size_t)steps + 1;
   double *X = lua_newuserdatauv(L, sizeof(double) * nrow * (size_t)(nx + nf), 0);
@@ -551,24 +480,155 @@ static int l_couple(lua_State *L) {
   long done = 0;
   wg_err err;
   wg_err_clear(&err);
-  co.progress = prog ? couple_progress : NULL;
-  co.progress_ud = &cp;
-  wg_status st = wg_couple_run(A, B, &p->iface, x0, (long)steps, X, F, &done, &co, &err);
+  wg_status st = wg_couple_run(A, B, &p->iface, x0, (long)steps, X, F, &done,
+                               prog ? couple_progress : NULL, &cp, &err);
   if (prog) wg_progress_end(&cp.ps);
   if (st != WG_OK && st != WG_EINTR) return wg_raise(L, fn, &err);
+  return push_rows(L, tr, ti, X, F, done, nx, nf, p->iface.ds, st, &err, fn);
+}
+
+/* the rows of a coupled run into the trajectory at ti (pushed again as the result) */
+static int push_rows(lua_State *L, wg_traj *tr, int ti, const double *X, const double *F, long done, int nx,
+                     int nf, double ds, wg_status st, wg_err *err, const char *fn) {
   double *row = lua_newuserdatauv(L, sizeof(double) * (size_t)(nx + nf), 0);
+  wg_err e2;
   for (long k = 0; k < done; k++) {
     memcpy(row, X + (size_t)k * nx, sizeof(double) * nx);
     memcpy(row + nx, F + (size_t)k * nf, sizeof(double) * nf);
-    if (wg_traj_push(tr, (double)k * p->iface.ds, row, &err) != WG_OK) return wg_raise(L, fn, &err);
+    if (wg_traj_push(tr, (double)k * ds, row, &e2) != WG_OK) return wg_raise(L, fn, &e2);
   }
   tr->status = st;
   if (st == WG_EINTR) {
-    snprintf(tr->reason, sizeof tr->reason, "%s", err.msg);
+    snprintf(tr->reason, sizeof tr->reason, "%s", err->msg);
     wg_interrupt_clear();
   }
   lua_pushvalue(L, ti);
   return 1;
+}
+
+/* The arguments of couple_model and coupled_matrices, checked (nothing C-owned yet). */
+typedef struct model_args {
+  wg_model *m;
+  l_Loads *p;
+  wg_aero_block blk;
+  double V, rho;
+  int ne;
+  const wg_nl **els;
+} model_args;
+
+static void read_model_args(lua_State *L, model_args *a, const char *fn) {
+  lua_getfield(L, 1, "model");
+  if (lua_isnil(L, -1)) wg_argerr(L, fn, 1, "field 'model' (a wagner.Model) is required");
+  a->m = wg_checkmodel(L, lua_gettop(L), fn);
+  lua_getfield(L, 1, "loads");
+  int li = lua_gettop(L);
+  if (lua_isnil(L, li)) wg_argerr(L, fn, 1, "field 'loads' (a wagner.Loads) is required");
+  a->p = checkloads(L, li, fn);
+  check_loads_alive(L, a->p, li, fn);
+  lua_getfield(L, 1, "T");
+  wg_mat *T = wg_testmat(L, -1);
+  lua_getfield(L, 1, "P");
+  wg_mat *P = wg_testmat(L, -1);
+  if (T == NULL || P == NULL)
+    wg_argerr(L, fn, 1, "fields T (motion map) and P (load map), wagner.Matrix, are required");
+  a->blk = (wg_aero_block){&a->p->iface, T, P};
+  if (lua_getfield(L, 1, "V") == LUA_TNIL) wg_argerr(L, fn, 1, "field 'V' (the speed) is required");
+  lua_pop(L, 1);
+  a->V = wg_optnumber(L, 1, "V", 0.0, fn);
+  a->rho = wg_optnumber(L, 1, "rho", a->m->rho > 0.0 ? a->m->rho : 1.225, fn);
+  a->ne = 0;
+  a->els = NULL;
+  if (lua_getfield(L, 1, "system") != LUA_TNIL) {
+    int si = lua_gettop(L);
+    wg_system *s = wg_checksystem(L, si, fn);
+    while (wg_system_model_element(s, a->ne) != NULL) a->ne++;
+    a->els = lua_newuserdatauv(L, sizeof(wg_nl *) * (size_t)(a->ne > 0 ? a->ne : 1), 0);
+    for (int i = 0; i < a->ne; i++) a->els[i] = wg_system_model_element(s, i);
+  }
+}
+
+/* rom.section_maps(n, b) -> T (2 x n), P (n x 2): the block maps of a typical section */
+static int l_section_maps(lua_State *L) {
+  const char *fn = "wagner.rom.section_maps";
+  wg_checknargs(L, 2, fn);
+  lua_Integer n = luaL_checkinteger(L, 1);
+  double b = luaL_checknumber(L, 2);
+  if (n != 2 && n != 3) return wg_argerr(L, fn, 1, "a section has 2 or 3 coordinates, got %I", n);
+  wg_mat *T = wg_newmat(L, 2, (int)n, WG_REAL, fn), *P = wg_newmat(L, (int)n, 2, WG_REAL, fn);
+  wg_err err;
+  if (wg_block_section_maps((int)n, b, T, P, &err) != WG_OK) return wg_raise(L, fn, &err);
+  return 2;
+}
+
+/* rom.coupled_matrices{model =, system =, loads =, T =, P =, V =, rho =} -> A, Bc, N */
+static int l_coupled_matrices(lua_State *L) {
+  const char *fn = "wagner.rom.coupled_matrices";
+  wg_checknargs(L, 1, fn);
+  luaL_checktype(L, 1, LUA_TTABLE);
+  static const char *const allowed[] = {"model", "system", "loads", "T", "P", "V", "rho", NULL};
+  wg_checkoptions(L, 1, fn, allowed);
+  model_args a;
+  read_model_args(L, &a, fn);
+  int nx = 2 * a.m->n;
+  wg_mat *A = wg_newmat(L, nx, nx, WG_REAL, fn), *B = wg_newmat(L, nx, a.p->iface.nf, WG_REAL, fn);
+  wg_mat *N = wg_newmat(L, nx, a.m->n, WG_REAL, fn);
+  wg_err err;
+  wg_coupled *c = wg_coupled_new(a.m, a.ne, a.els, &a.blk, a.V, a.rho, &err);
+  if (c == NULL) return wg_raise(L, fn, &err);
+  const wg_mat *cA, *cB, *cN;
+  wg_coupled_matrices(c, &cA, &cB, &cN);
+  memcpy(WG_RE(A), WG_RE(cA), sizeof(double) * (size_t)nx * nx);
+  memcpy(WG_RE(B), WG_RE(cB), sizeof(double) * (size_t)nx * a.p->iface.nf);
+  memcpy(WG_RE(N), WG_RE(cN), sizeof(double) * (size_t)nx * a.m->n);
+  wg_coupled_free(c);
+  return 3;
+}
+
+/* rom.couple_model{model =, system =, loads =, T =, P =, V =, rho =, x0 =, steps =, names =,
+ * progress =} -> Trajectory on s: the model's coordinates, their rates d/ds, the loads. The
+ * elements are those of system (wagner.system(model, {elements = ...})), the structure the
+ * model's M, B, K (wagner/couple.h). */
+static int l_couple_model(lua_State *L) {
+  const char *fn = "wagner.rom.couple_model";
+  wg_checknargs(L, 1, fn);
+  luaL_checktype(L, 1, LUA_TTABLE);
+  static const char *const allowed[] = {"model", "system", "loads", "T", "P", "V", "rho", "x0", "steps",
+                                        "names", "progress", NULL};
+  wg_checkoptions(L, 1, fn, allowed);
+  model_args a;
+  read_model_args(L, &a, fn);
+  int nx = 2 * a.m->n, nf = a.p->iface.nf;
+  lua_getfield(L, 1, "x0");
+  if (lua_isnil(L, -1)) return wg_argerr(L, fn, 1, "field 'x0' (initial state) is required");
+  double *x0 = vec_arg(L, lua_gettop(L), nx, "x0", fn);
+  lua_Integer steps = wg_optinteger(L, 1, "steps", -1, fn);
+  if (steps < 1 || steps > 100000000)
+    return wg_argerr(L, fn, 1, "field 'steps' must be an integer in 1..1e8, got %I", steps);
+  int names = 0;
+  if (lua_getfield(L, 1, "names") == LUA_TTABLE) {
+    names = lua_gettop(L);
+    if ((int)luaL_len(L, names) != nx + nf)
+      return wg_argerr(L, fn, 1, "field 'names' must name the %d states and %d loads (%d names), got %d", nx,
+                       nf, nx + nf, (int)luaL_len(L, names));
+  }
+  int showprog = wg_optbool(L, 1, "progress", 1, fn);
+  size_t nrow = (size_t)steps + 1;
+  double *X = lua_newuserdatauv(L, sizeof(double) * nrow * (size_t)(nx + nf), 0);
+  double *F = X + nrow * (size_t)nx;
+  wg_traj *tr = wg_push_trajectory(L, nx + nf, names, a.m->n, fn);
+  int ti = lua_gettop(L);
+  wg_err err;
+  wg_err_clear(&err);
+  wg_coupled *c = wg_coupled_new(a.m, a.ne, a.els, &a.blk, a.V, a.rho, &err);
+  if (c == NULL) return wg_raise(L, fn, &err);
+  couple_prog cp;
+  int prog = showprog && wg_progress_start(&cp.ps, fn);
+  long done = 0;
+  wg_status st = wg_coupled_run(c, x0, (long)steps, X, F, &done, prog ? couple_progress : NULL, &cp, &err);
+  wg_coupled_free(c);
+  if (prog) wg_progress_end(&cp.ps);
+  if (st != WG_OK && st != WG_EINTR) return wg_raise(L, fn, &err);
+  return push_rows(L, tr, ti, X, F, done, nx, nf, a.p->iface.ds, st, &err, fn);
 }
 
 /* }====================================================================== */
@@ -606,7 +666,9 @@ void wg_open_rom(lua_State *L, int core) {
                                  {"narx_from_table", l_narx_from_table},
                                  {"wagner_loads", l_wagner_loads},
                                  {"lb_loads", l_lb_loads},
-                                 {"section_matrices", l_section_matrices},
+                                 {"coupled_matrices", l_coupled_matrices},
+                                 {"section_maps", l_section_maps},
+                                 {"couple_model", l_couple_model},
                                  {"couple", l_couple},
                                  {NULL, NULL}};
   luaL_newlib(L, fns);

@@ -1,9 +1,11 @@
-/* Load solvers, the typical-section structure on aerodynamic time, and the hybrid linear
- * multistep coupling of seed 002 Eq. (10). See wagner/rom.h. */
+/* The Wagner load solver, and the coupling of a structure (a model's M, B, K and nonlinear
+ * elements, or raw state matrices) with a discrete-time aerodynamics block by the hybrid linear
+ * multistep scheme of Zhang et al. (2012) Eq. (10). See wagner/couple.h and wagner/rom.h. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "wagner/couple.h"
 #include "wagner/rom.h"
 
 #define PI 3.14159265358979323846
@@ -77,59 +79,186 @@ wg_status wg_loads_wagner_init(wg_loads_wagner *w, wg_loads *ld, double a, doubl
 
 /* }====================================================================== */
 
-/* {====================================================================== section */
+/* {====================================================================== block maps */
 
-wg_status wg_rom_section_check(const wg_rom_section *p, wg_err *err) {
-  struct { double v; const char *name; int pos; } f[] = {
-      {p->mu, "mu", 1},          {p->a, "a", 0},          {p->x_alpha, "x_alpha", 0},
-      {p->r_alpha, "r_alpha", 1}, {p->omega_ratio, "omega_ratio", 2},
-      {p->zeta_h, "zeta_h", 2},   {p->zeta_alpha, "zeta_alpha", 2}};
-  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
-    if (!isfinite(f[i].v)) return wg_err_set(err, WG_EARG, "field '%s' must be finite, got %g", f[i].name, f[i].v);
-    if (f[i].pos == 1 && !(f[i].v > 0.0))
-      return wg_err_set(err, WG_EARG, "field '%s' must be > 0, got %g", f[i].name, f[i].v);
-    if (f[i].pos == 2 && !(f[i].v >= 0.0))
-      return wg_err_set(err, WG_EARG, "field '%s' must be >= 0, got %g", f[i].name, f[i].v);
-  }
-  if (!(p->r_alpha * p->r_alpha > p->x_alpha * p->x_alpha))
-    return wg_err_set(err, WG_ENOTPD, "r_alpha^2 = %g must exceed x_alpha^2 = %g",
-                      p->r_alpha * p->r_alpha, p->x_alpha * p->x_alpha);
-  return WG_OK;
-}
-
-wg_status wg_rom_section_matrices(const wg_rom_section *p, double vstar, wg_mat *A, wg_mat *B,
-                                  wg_mat *N, wg_err *err) {
-  wg_status st = wg_rom_section_check(p, err);
-  if (st != WG_OK) return st;
-  if (!(vstar > 0.0 && isfinite(vstar)))
-    return wg_err_set(err, WG_EARG, "reduced velocity V* must be finite and > 0, got %g", vstar);
-  if (A->m != 4 || A->n != 4 || B->m != 4 || B->n != 2 || A->kind != WG_REAL || B->kind != WG_REAL)
-    return wg_err_set(err, WG_EDIM, "A must be 4x4 and B 4x2 real");
-  if (N && (N->m != 4 || N->n != 2 || N->kind != WG_REAL))
-    return wg_err_set(err, WG_EDIM, "N must be 4x2 real");
-  double xa = p->x_alpha, ra2 = p->r_alpha * p->r_alpha, wb = p->omega_ratio;
-  double det = ra2 - xa * xa;
-  double Mi[2][2] = {{ra2 / det, -xa / det}, {-xa / det, 1.0 / det}};
-  double K[2] = {wb * wb / (vstar * vstar), ra2 / (vstar * vstar)};
-  double G[2] = {2.0 * p->zeta_h * wb / vstar, 2.0 * p->zeta_alpha * ra2 / vstar};
-  double P[2] = {-1.0 / (PI * p->mu), 2.0 / (PI * p->mu)};
-  wg_mat_fill(A, 0.0, NULL);
-  wg_mat_fill(B, 0.0, NULL);
-  if (N) wg_mat_fill(N, 0.0, NULL);
-  WG_AT(A, 0, 2) = WG_AT(A, 1, 3) = 1.0;
-  for (int i = 0; i < 2; i++)
-    for (int j = 0; j < 2; j++) {
-      WG_AT(A, 2 + i, j) = -Mi[i][j] * K[j];
-      WG_AT(A, 2 + i, 2 + j) = -Mi[i][j] * G[j];
-      WG_AT(B, 2 + i, j) = Mi[i][j] * P[j];
-      if (N) WG_AT(N, 2 + i, j) = -Mi[i][j] * K[j];
-    }
+wg_status wg_block_section_maps(int n, double b, wg_mat *T, wg_mat *P, wg_err *err) {
+  if (n != 2 && n != 3) return wg_err_set(err, WG_EDIM, "a section has 2 or 3 coordinates, got %d", n);
+  if (!(b > 0.0 && isfinite(b))) return wg_err_set(err, WG_EARG, "semi-chord b must be finite and > 0, got %g", b);
+  if (T->kind != WG_REAL || T->m != 2 || T->n != n || P->kind != WG_REAL || P->m != n || P->n != 2)
+    return wg_err_set(err, WG_EDIM, "T must be 2x%d and P %dx2 real, got %dx%d and %dx%d", n, n, T->m,
+                      T->n, P->m, P->n);
+  wg_mat_fill(T, 0.0, NULL);
+  wg_mat_fill(P, 0.0, NULL);
+  WG_AT(T, 0, 0) = 1.0 / b;
+  WG_AT(T, 1, 1) = 1.0;
+  WG_AT(P, 0, 0) = -2.0 * b;
+  WG_AT(P, 1, 1) = 4.0 * b * b;
   return WG_OK;
 }
 
 /* }====================================================================== */
 
-/* {====================================================================== coupling */
+/* {====================================================================== the coupled system */
+
+struct wg_coupled {
+  int n, nx, nq, nf, ne;
+  wg_mat *A, *Bc, *N;       /* owned (model form) */
+  const wg_mat *Ause, *Buse; /* what the march uses (owned ones, or raw ones borrowed) */
+  wg_mat *T;                /* nq x n, owned; NULL: q = x[0..nq), q' = x[nq..2nq) */
+  wg_loads *ld;
+  wg_nl **e;                /* ne copies, absolute coefficients */
+  double V, rho, rate;      /* rate = V / b: d/dt = rate d/ds */
+  double *w;                /* work, sized once */
+};
+
+void wg_coupled_free(wg_coupled *c) {
+  if (c == NULL) return;
+  wg_mat_free(c->A), wg_mat_free(c->Bc), wg_mat_free(c->N), wg_mat_free(c->T);
+  for (int i = 0; i < c->ne && c->e; i++) wg_nl_free(c->e[i]);
+  free(c->e);
+  free(c->w);
+  free(c);
+}
+
+int wg_coupled_nx(const wg_coupled *c) { return c->nx; }
+
+void wg_coupled_matrices(const wg_coupled *c, const wg_mat **A, const wg_mat **Bc, const wg_mat **N) {
+  *A = c->Ause, *Bc = c->Buse, *N = c->N;
+}
+
+/* work: x, ax, axprev, xt, axt, bq (nx each); f, fprev (nf); r, rprev, nr (n, n, nx); q, qd (nq) */
+static wg_status alloc_work(wg_coupled *c, wg_err *err) {
+  size_t nw = (size_t)(6 * c->nx + 2 * c->nf + 2 * c->n + c->nx + 2 * c->nq);
+  c->w = malloc(sizeof(double) * nw);
+  if (c->w == NULL) return wg_err_set(err, WG_ENOMEM, "out of memory");
+  return WG_OK;
+}
+
+wg_coupled *wg_coupled_new(const wg_model *m, int ne, const wg_nl *const *e, const wg_aero_block *blk,
+                           double V, double rho, wg_err *err) {
+  wg_loads *ld = blk->loads;
+  int n = m->n, nq = ld->nq, nf = ld->nf;
+  const wg_mat *T = blk->T, *P = blk->P;
+  if (!(V > 0.0 && isfinite(V))) {
+    wg_err_set(err, WG_EARG, "speed V must be finite and > 0, got %g", V);
+    return NULL;
+  }
+  if (!(rho > 0.0 && isfinite(rho))) {
+    wg_err_set(err, WG_EARG, "density rho must be finite and > 0, got %g", rho);
+    return NULL;
+  }
+  if (!(m->bref > 0.0 && isfinite(m->bref))) {
+    wg_err_set(err, WG_EARG, "the %s model's reference length must be > 0, got %g", m->name, m->bref);
+    return NULL;
+  }
+  if (T == NULL || T->kind != WG_REAL || T->m != nq || T->n != n) {
+    wg_err_set(err, WG_EDIM, "the motion map must be %dx%d (load inputs x model coordinates), got %dx%d",
+               nq, n, T ? T->m : 0, T ? T->n : 0);
+    return NULL;
+  }
+  if (P == NULL || P->kind != WG_REAL || P->m != n || P->n != nf) {
+    wg_err_set(err, WG_EDIM, "the load map must be %dx%d (model coordinates x loads), got %dx%d", n, nf,
+               P ? P->m : 0, P ? P->n : 0);
+    return NULL;
+  }
+  if (!wg_all_finite(WG_RE(T), (size_t)nq * n) || !wg_all_finite(WG_RE(P), (size_t)n * nf)) {
+    wg_err_set(err, WG_ENONFINITE, "the motion and load maps must be finite");
+    return NULL;
+  }
+  for (int i = 0; i < ne; i++) {
+    const wg_nl *x = e[i];
+    if (x->n != n) {
+      wg_err_set(err, WG_EDIM, "element %d (%s) is made for %d coordinates, the model has %d", i + 1,
+                 x->name, x->n, n);
+      return NULL;
+    }
+    if (x->kind == WG_NL_STALL || x->d != NULL) {
+      wg_err_set(err, WG_EUNSUPPORTED, "element %d (%s) is aerodynamic (a rate term d): the block "
+                 "gives the aerodynamics here", i + 1, x->name);
+      return NULL;
+    }
+    if (wg_nl_nz(x) > 0) {
+      wg_err_set(err, WG_EUNSUPPORTED, "element %d (%s) has internal states, which the coupler does "
+                 "not march", i + 1, x->name);
+      return NULL;
+    }
+    if (wg_nl_check(x, err) != WG_OK) return NULL;
+  }
+  wg_coupled *c = calloc(1, sizeof *c);
+  if (c == NULL) {
+    wg_err_set(err, WG_ENOMEM, "out of memory");
+    return NULL;
+  }
+  int nx = 2 * n;
+  c->n = n, c->nx = nx, c->nq = nq, c->nf = nf, c->ld = ld, c->V = V, c->rho = rho;
+  double b = m->bref, tb = b / V;
+  c->rate = V / b;
+  wg_mat *R = NULL, *X = NULL, *Id = NULL, *Ps = NULL;
+  if ((c->A = wg_mat_new(nx, nx, WG_REAL, err)) == NULL || (c->Bc = wg_mat_new(nx, nf, WG_REAL, err)) == NULL ||
+      (c->N = wg_mat_new(nx, n, WG_REAL, err)) == NULL || (c->T = wg_mat_new(nq, n, WG_REAL, err)) == NULL ||
+      (R = wg_mat_new(n, nx, WG_REAL, err)) == NULL || (X = wg_mat_new(n, nx, WG_REAL, err)) == NULL ||
+      (Id = wg_mat_new(n, n, WG_REAL, err)) == NULL || (Ps = wg_mat_new(n, nf, WG_REAL, err)) == NULL)
+    goto fail;
+  memcpy(WG_RE(c->T), WG_RE(T), sizeof(double) * (size_t)nq * n);
+  wg_model_clear_ss(c->A, n, 1);
+  wg_mat_fill(c->Bc, 0.0, NULL);
+  wg_mat_fill(c->N, 0.0, NULL);
+  wg_mat_fill(Id, 0.0, NULL);
+  for (int j = 0; j < n; j++) {
+    WG_AT(Id, j, j) = tb * tb;
+    for (int i = 0; i < n; i++) {
+      WG_AT(R, i, j) = tb * tb * WG_AT(m->K, i, j);
+      WG_AT(R, i, n + j) = tb * WG_AT(m->B, i, j);
+    }
+  }
+  for (int j = 0; j < nf; j++)
+    for (int i = 0; i < n; i++) WG_AT(Ps, i, j) = 0.5 * rho * b * b * WG_AT(P, i, j);
+  wg_mat Xn = *X, Xf = *X;
+  Xn.n = n, Xf.n = nf; /* leading columns of the scratch, for the narrower right-hand sides */
+  if (wg_model_solve_rows(m->M, R, X, c->A, n, -1.0, err) != WG_OK ||
+      wg_model_solve_rows(m->M, Id, &Xn, c->N, n, 1.0, err) != WG_OK ||
+      (nf <= nx ? wg_model_solve_rows(m->M, Ps, &Xf, c->Bc, n, 1.0, err) : WG_OK) != WG_OK)
+    goto fail;
+  if (nf > nx) {
+    wg_err_set(err, WG_EDIM, "the loads return %d values, more than the %d states", nf, nx);
+    goto fail;
+  }
+  if (ne > 0) {
+    c->e = calloc((size_t)ne, sizeof *c->e);
+    if (c->e == NULL) {
+      wg_err_set(err, WG_ENOMEM, "out of memory");
+      goto fail;
+    }
+    for (int i = 0; i < ne; i++) {
+      if ((c->e[i] = wg_nl_copy(e[i], err)) == NULL) goto fail;
+      c->ne = i + 1;
+      if (c->e[i]->relative) {
+        const double *a = c->e[i]->a;
+        double kref = 0.0;
+        for (int p = 0; p < n; p++)
+          for (int q = 0; q < n; q++) kref += a[p] * WG_AT(m->K, p, q) * a[q];
+        if (!(kref > 0.0)) {
+          wg_err_set(err, WG_EARG, "element %d (%s) is relative but its channel has a^T K a = %g <= 0",
+                     i + 1, c->e[i]->name, kref);
+          goto fail;
+        }
+        wg_nl_scale(c->e[i], kref);
+      }
+    }
+  }
+  if (alloc_work(c, err) != WG_OK) goto fail;
+  c->Ause = c->A, c->Buse = c->Bc;
+  wg_mat_free(R), wg_mat_free(X), wg_mat_free(Id), wg_mat_free(Ps);
+  return c;
+fail:
+  wg_mat_free(R), wg_mat_free(X), wg_mat_free(Id), wg_mat_free(Ps);
+  wg_coupled_free(c);
+  return NULL;
+}
+
+/* }====================================================================== */
+
+/* {====================================================================== the march */
 
 static void matvec(const wg_mat *A, const double *x, double *y) {
   for (int i = 0; i < A->m; i++) y[i] = 0.0;
@@ -141,56 +270,59 @@ static void matvec(const wg_mat *A, const double *x, double *y) {
   }
 }
 
-/* r_i = sum_{p=2..5} c[4 i + p - 2] q_i^p */
-static void springs_eval(const double *c, const double *q, int nq, double *r) {
-  for (int i = 0; i < nq; i++) {
-    double x = q[i], x2 = x * x;
-    const double *ci = c + 4 * i;
-    r[i] = x2 * (ci[0] + x * (ci[1] + x * (ci[2] + x * ci[3])));
+/* the coordinates and rates the loads see */
+static void motion(const wg_coupled *c, const double *x, double *q, double *qd, const double **pq,
+                   const double **pqd) {
+  if (c->T == NULL) {
+    *pq = x, *pqd = x + c->nq;
+    return;
+  }
+  matvec(c->T, x, q);
+  matvec(c->T, x + c->n, qd);
+  *pq = q, *pqd = qd;
+}
+
+/* the elements' generalized forces at x into r (n) */
+static void element_forces(const wg_coupled *c, const double *x, double *r) {
+  int n = c->n;
+  for (int i = 0; i < n; i++) r[i] = 0.0;
+  for (int k = 0; k < c->ne; k++) {
+    const wg_nl *e = c->e[k];
+    double u = 0.0, v = 0.0;
+    for (int i = 0; i < n; i++) u += e->a[i] * x[i], v += e->a[i] * x[n + i];
+    wg_nl_eval out;
+    wg_nl_eval_at(e, u, c->rate * v, 0.0, NULL, c->V, c->rho, &out);
+    const double *w = e->w ? e->w : e->a;
+    for (int i = 0; i < n; i++) r[i] -= out.F * w[i];
   }
 }
 
-wg_status wg_couple_run(const wg_mat *A, const wg_mat *B, wg_loads *ld, const double *x0,
-                        long nsteps, double *X, double *F, long *done, const wg_couple_opts *opts,
-                        wg_err *err) {
+static wg_status march(wg_coupled *c, const double *x0, long nsteps, double *X, double *F, long *done,
+                       wg_couple_progress progress, void *progress_ud, wg_err *err) {
   *done = 0;
-  int nx = A->m, nf = ld->nf, nq = ld->nq;
-  if (A->kind != WG_REAL || B->kind != WG_REAL || A->n != nx)
-    return wg_err_set(err, WG_EDIM, "A must be square and real, got %dx%d", A->m, A->n);
-  if (B->m != nx || B->n != nf)
-    return wg_err_set(err, WG_EDIM, "B must be %dx%d (states x loads), got %dx%d", nx, nf, B->m, B->n);
-  if (2 * nq > nx)
-    return wg_err_set(err, WG_EDIM, "the loads read %d coordinates but the structure has %d states",
-                      nq, nx);
+  int nx = c->nx, nf = c->nf, n = c->n;
+  const wg_mat *A = c->Ause, *B = c->Buse;
+  wg_loads *ld = c->ld;
   if (nsteps < 0) return wg_err_set(err, WG_EARG, "steps must be >= 0, got %ld", nsteps);
   if (!wg_all_finite(x0, (size_t)nx)) return wg_err_set(err, WG_ENONFINITE, "the initial state is not finite");
-  const wg_mat *N = opts ? opts->N : NULL;
-  const double *spr = opts ? opts->springs : NULL;
-  if ((N == NULL) != (spr == NULL)) return wg_err_set(err, WG_EARG, "springs need both N and their coefficients");
-  if (N && (N->kind != WG_REAL || N->m != nx || N->n != nq))
-    return wg_err_set(err, WG_EDIM, "N must be %dx%d (states x coordinates), got %dx%d", nx, nq, N->m, N->n);
-  if (spr && !wg_all_finite(spr, (size_t)4 * nq))
-    return wg_err_set(err, WG_ENONFINITE, "the spring coefficients are not finite");
-  wg_couple_progress progress = opts ? opts->progress : NULL;
-  void *progress_ud = opts ? opts->progress_ud : NULL;
   double ds = ld->ds;
-  /* work: x, ax, axprev, xt, axt, bq; f, fprev; r, rprev, nr */
-  double *w = malloc(sizeof(double) * (size_t)(6 * nx + 2 * nf + 2 * nq + nx));
-  if (w == NULL) return wg_err_set(err, WG_ENOMEM, "out of memory");
+  double *w = c->w;
   double *x = w, *ax = x + nx, *axp = ax + nx, *xt = axp + nx, *axt = xt + nx, *bq = axt + nx;
-  double *fn = bq + nx, *fp = fn + nf, *rn = fp + nf, *rp = rn + nq, *nr = rp + nq;
+  double *fn = bq + nx, *fp = fn + nf, *rn = fp + nf, *rp = rn + n, *nr = rp + n, *q = nr + nx, *qd = q + c->nq;
+  const double *pq, *pqd;
   memcpy(x, x0, sizeof(double) * nx);
-  wg_status st = ld->reset(ld->ctx, x0, err);
-  if (st != WG_OK) goto out;
+  motion(c, x, q, qd, &pq, &pqd);
+  wg_status st = ld->reset(ld->ctx, pq, err);
+  if (st != WG_OK) return st;
   matvec(A, x, ax);
   memcpy(axp, ax, sizeof(double) * nx);
   memcpy(X, x, sizeof(double) * nx);
   for (long k = 0;; k++) {
-    st = ld->step(ld->ctx, x, x + nq, fn, err);
+    motion(c, x, q, qd, &pq, &pqd);
+    st = ld->step(ld->ctx, pq, pqd, fn, err);
     if (st != WG_OK) break;
     if (!wg_all_finite(fn, (size_t)nf)) {
-      st = wg_err_set(err, WG_ENONFINITE, "the loads are not finite at step %ld (s = %g)", k,
-                      (double)k * ds);
+      st = wg_err_set(err, WG_ENONFINITE, "the loads are not finite at step %ld (s = %g)", k, (double)k * ds);
       break;
     }
     if (F) memcpy(F + (size_t)k * nf, fn, sizeof(double) * nf);
@@ -199,13 +331,13 @@ wg_status wg_couple_run(const wg_mat *A, const wg_mat *B, wg_loads *ld, const do
     if (k == 0) memcpy(fp, fn, sizeof(double) * nf);
     for (int j = 0; j < nf; j++) fp[j] = 1.5 * fn[j] - 0.5 * fp[j]; /* (3 f_n - f_{n-1}) / 2 */
     matvec(B, fp, bq);
-    if (N) {
-      springs_eval(spr, x, nq, rn);
-      if (k == 0) memcpy(rp, rn, sizeof(double) * nq);
-      for (int j = 0; j < nq; j++) rp[j] = 1.5 * rn[j] - 0.5 * rp[j];
-      matvec(N, rp, nr);
+    if (c->ne > 0) {
+      element_forces(c, x, rn);
+      if (k == 0) memcpy(rp, rn, sizeof(double) * n);
+      for (int j = 0; j < n; j++) rp[j] = 1.5 * rn[j] - 0.5 * rp[j];
+      matvec(c->N, rp, nr);
       for (int i = 0; i < nx; i++) bq[i] += nr[i];
-      memcpy(rp, rn, sizeof(double) * nq);
+      memcpy(rp, rn, sizeof(double) * n);
     }
     for (int i = 0; i < nx; i++) xt[i] = x[i] + ds * (1.5 * ax[i] - 0.5 * axp[i] + bq[i]);
     matvec(A, xt, axt);
@@ -228,8 +360,33 @@ wg_status wg_couple_run(const wg_mat *A, const wg_mat *B, wg_loads *ld, const do
       }
     }
   }
-out:
-  free(w);
+  return st;
+}
+
+wg_status wg_coupled_run(wg_coupled *c, const double *x0, long nsteps, double *X, double *F,
+                         long *done, wg_couple_progress progress, void *progress_ud, wg_err *err) {
+  return march(c, x0, nsteps, X, F, done, progress, progress_ud, err);
+}
+
+wg_status wg_couple_run(const wg_mat *A, const wg_mat *B, wg_loads *ld, const double *x0,
+                        long nsteps, double *X, double *F, long *done, wg_couple_progress progress,
+                        void *progress_ud, wg_err *err) {
+  *done = 0;
+  int nx = A->m, nf = ld->nf, nq = ld->nq;
+  if (A->kind != WG_REAL || B->kind != WG_REAL || A->n != nx)
+    return wg_err_set(err, WG_EDIM, "A must be square and real, got %dx%d", A->m, A->n);
+  if (B->m != nx || B->n != nf)
+    return wg_err_set(err, WG_EDIM, "B must be %dx%d (states x loads), got %dx%d", nx, nf, B->m, B->n);
+  if (2 * nq > nx)
+    return wg_err_set(err, WG_EDIM, "the loads read %d coordinates but the structure has %d states",
+                      nq, nx);
+  /* the raw form: no model, no elements, the loads read the leading states */
+  wg_coupled c = {0};
+  c.n = nq, c.nx = nx, c.nq = nq, c.nf = nf, c.ld = ld, c.Ause = A, c.Buse = B;
+  wg_status st = alloc_work(&c, err);
+  if (st != WG_OK) return st;
+  st = march(&c, x0, nsteps, X, F, done, progress, progress_ud, err);
+  free(c.w);
   return st;
 }
 

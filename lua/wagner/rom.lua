@@ -45,20 +45,94 @@ local function posnum(fn, name, v)
   return v
 end
 
+-- {====================================================================== coupling a model
+
+local function is_section(model)
+  local k = model:info().kind
+  return k == "section2" or k == "section3"
+end
+
+local function loads_names(nf)
+  if nf == 2 then return { "cl", "cm" } end
+  local t = {}
+  for j = 1, nf do t[j] = "c" .. j end
+  return t
+end
+
+--- rom.simulate{model =, loads =, p = | V = | U = | vstar =, rho =, elements = {...}, motion =,
+--   load_map =, x0 =, steps =, names =, progress =} -> Trajectory on s = V t / bref
+-- A discrete-time aerodynamics block (the load solver `loads` seen through the motion map
+-- T = motion, nq x n, and the load map P = load_map, n x nf; defaults for a typical section:
+-- wagner.rom.section_maps) coupled to the model's structure (M, B, K; the model's own
+-- aerodynamics not used) and its nonlinear elements (those added with Model:add and
+-- opts.elements, as Model:system takes them) by Zhang et al. (2012) Eq. (10) (wagner/couple.h).
+-- The states are the model's coordinates and their rates d/ds, then the loads.
+function rom.simulate(o)
+  local fn = "wagner.rom.simulate"
+  check_table(fn, o, 1, { "model", "loads", "p", "V", "U", "vstar", "rho", "elements", "motion",
+    "load_map", "x0", "steps", "names", "progress" })
+  local model = o.model
+  if getmetatable(model) == nil or type(model.info) ~= "function" then
+    err(fn, "option 'model' must be a wagner.Model, got %s", type(model))
+  end
+  local V = o.p or o.V or o.U or o.vstar
+  posnum(fn, "p", V)
+  local info = model:info()
+  local T, P = o.motion, o.load_map
+  if T == nil or P == nil then
+    if not is_section(model) then
+      err(fn, "options 'motion' (load inputs x coordinates) and 'load_map' (coordinates x loads) are required for a %s model", info.kind)
+    end
+    local T0, P0 = core.rom.section_maps(info.n, info.bref)
+    T, P = T or T0, P or P0
+  end
+  local els = o.elements or {}
+  local sys
+  local ok, s = pcall(core.system, model, { elements = els, U = V, rho = o.rho })
+  if ok then sys = s
+  elseif #els > 0 then error((tostring(s):gsub("^wagner%.system", fn)), 2) end
+  local nf = o.loads and o.loads.info and o.loads:info().outputs or 2
+  local names = o.names
+  if names == nil then
+    names = {}
+    local sn = sys and sys:names()
+    for i = 1, info.n do names[i] = sn and sn[i] or ("q" .. i) end
+    for i = 1, info.n do names[info.n + i] = sn and sn[info.n + i] or ("q" .. i .. "_dot") end
+    for j, nm in ipairs(loads_names(nf)) do names[2 * info.n + j] = nm end
+  end
+  local x0 = o.x0
+  if x0 ~= nil and getmetatable(x0) == nil and type(x0) == "table" and #x0 == 0 then
+    -- named initial states {alpha = 0.1}
+    local v = {}
+    for i = 1, 2 * info.n do v[i] = x0[names[i]] or 0 end
+    x0 = v
+  end
+  local tr = core.rom.couple_model { model = model, system = sys, loads = o.loads, T = T, P = P, V = V,
+    rho = o.rho, x0 = x0, steps = o.steps, names = names, progress = o.progress }
+  if sys then sys:close() end
+  return tr
+end
+
+-- }======================================================================
+
 -- {====================================================================== the section
 
 local SECTION_KEYS = { "mu", "a", "x_alpha", "r_alpha", "omega_ratio", "zeta_h", "zeta_alpha" }
 
---- rom.section{mu =, a =, x_alpha =, r_alpha =, omega_ratio =, zeta_h =, zeta_alpha =}
+--- rom.section{mu =, a =, x_alpha =, r_alpha =, omega_ratio =, zeta_h =, zeta_alpha =}: the
+-- nondimensional pitch-plunge section (b = 1, omega_alpha = 1, rho = 1: the speed is the
+-- reduced velocity V*) as a wagner.model.section, for rom.sweep and friends
 function rom.section(p)
   local fn = "wagner.rom.section"
   check_table(fn, p, 1, SECTION_KEYS)
   local s = {}
   for _, k in ipairs(SECTION_KEYS) do s[k] = p[k] end
   s.zeta_h, s.zeta_alpha = s.zeta_h or 0, s.zeta_alpha or 0
-  -- validated by the core now, so mistakes surface at construction
-  local ok, e = pcall(core.rom.section_matrices, s, 1.0)
-  if not ok then error((tostring(e):gsub("wagner.rom.section_matrices", fn)), 2) end
+  local mp = { aero = "wagner" }
+  for _, k in ipairs(SECTION_KEYS) do mp[k] = s[k] end
+  local ok, m = pcall(core.model.section, mp)
+  if not ok then error((tostring(m):gsub("wagner.model.section", fn)), 2) end
+  s.model = m
   return setmetatable(s, SECTION_MT)
 end
 
@@ -68,33 +142,69 @@ function SECTION_MT:params()
   return t
 end
 
---- Section:matrices(vstar) -> A, B, N of x' = A x + B (C_l, C_m) + N r(q) on the time s
+--- Section:matrices(vstar) -> A, B, N of x' = A x + B (C_l, C_m) + N r(q) on the time s, N for
+-- springs r relative to the linear stiffness (wagner.rom.coupled_matrices gives the general form)
 function SECTION_MT:matrices(vstar)
-  return core.rom.section_matrices(self:params(), vstar)
+  local T, P = core.rom.section_maps(2, 1)
+  local A, B, N = core.rom.coupled_matrices { model = self.model, loads = core.rom.wagner_loads { a = self.a, ds = 1 },
+    T = T, P = P, V = vstar }
+  local _, _, K = self.model:matrices()
+  return A, B, -(N * K)
 end
 
 SECTION_MT.names = { "h", "alpha", "hdot", "alphadot", "cl", "cm" }
+
+--- rom.section_matrices(params, vstar) -> A, B, N (deprecated: rom.section(params):matrices(vstar))
+function rom.section_matrices(p, vstar)
+  core.deprecated("wagner.rom.section_matrices", "wagner.rom.section_matrices", "wagner.rom.section(p):matrices")
+  return rom.section(p):matrices(vstar)
+end
 
 local function x0_of(o)
   if o.x0 then return o.x0 end
   return { o.h0 or 0, o.alpha0 or 0, 0, 0 }
 end
 
---- Section:simulate{vstar =, loads =, steps =, x0 = | alpha0 =, h0 =, springs =, progress =}
--- -> Trajectory on s with h (h/b), alpha, hdot, alphadot (rates d/ds), cl, cm. springs =
--- {alpha = {[3] = beta}, h = {...}}: polynomial springs (powers 2..5) relative to the linear
--- stiffness, K_alpha (alpha + beta alpha^3) as in Lee et al.
+-- springs = {alpha = {[3] = beta}, h = {...}} as relative polynomial elements
+local function spring_elements(fn, springs)
+  check_table(fn, springs, 1, { "h", "alpha" })
+  local els = {}
+  for _, dof in ipairs { "h", "alpha" } do
+    local c = springs[dof]
+    if c ~= nil then
+      if type(c) ~= "table" then err(fn, "springs.%s must be a table {[power] = coefficient}, got %s", dof, type(c)) end
+      local k, top = { 0 }, 1
+      for pw, v in pairs(c) do
+        if math.type(pw) ~= "integer" or pw < 2 or pw > 5 then
+          err(fn, "springs.%s: powers must be integers 2..5, got %s", dof, tostring(pw))
+        end
+        if type(v) ~= "number" or v ~= v or v == math.huge or v == -math.huge then
+          err(fn, "springs.%s[%d] must be a finite number, got %s", dof, pw, tostring(v))
+        end
+        top = math.max(top, pw)
+      end
+      for pw = 2, top do k[pw] = c[pw] or 0 end
+      if top > 1 then els[#els + 1] = core.nl.poly { dof = dof, k = k, relative = true } end
+    end
+  end
+  return els
+end
+
+--- Section:simulate{p = | vstar =, loads =, steps =, x0 = | alpha0 =, h0 =, springs =, elements =,
+-- progress =} -> Trajectory on s with h (h/b), alpha, hdot, alphadot (rates d/ds), cl, cm.
+-- springs = {alpha = {[3] = beta}, h = {...}}: polynomial springs (powers 2..5) relative to the
+-- linear stiffness, K_alpha (alpha + beta alpha^3) as in Lee et al. (wagner.nl.poly elements
+-- with relative = true); elements: any further wagner.nl elements. Runs rom.simulate.
 function SECTION_MT:simulate(o)
   local fn = "Section:simulate"
-  check_table(fn, o, 1, { "vstar", "loads", "steps", "x0", "alpha0", "h0", "springs", "progress" })
-  local A, B, N = self:matrices(o.vstar)
-  local springs
-  if o.springs ~= nil then
-    check_table(fn, o.springs, 1, { "h", "alpha" })
-    springs = { o.springs.h or {}, o.springs.alpha or {} }
-  end
-  return core.rom.couple { A = A, B = B, loads = o.loads, steps = o.steps, x0 = x0_of(o),
-    names = SECTION_MT.names, N = springs and N, springs = springs, progress = o.progress }
+  check_table(fn, o, 1, { "p", "vstar", "loads", "steps", "x0", "alpha0", "h0", "springs", "elements", "progress" })
+  local els = {}
+  if o.springs ~= nil then els = spring_elements(fn, o.springs) end
+  for _, e in ipairs(o.elements or {}) do els[#els + 1] = e end
+  local ok, tr = pcall(rom.simulate, { model = self.model, p = o.p or o.vstar, loads = o.loads, steps = o.steps,
+    x0 = x0_of(o), elements = els, names = SECTION_MT.names, progress = o.progress })
+  if not ok then error((tostring(tr):gsub("wagner%.rom%.simulate", fn):gsub("wagner%.rom%.couple_model", fn)), 2) end
+  return tr
 end
 
 -- }======================================================================

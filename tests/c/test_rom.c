@@ -7,7 +7,9 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "wagner/couple.h"
 #include "wagner/rom.h"
+#include "wagner/section.h"
 #include "wg_test.h"
 
 #define PI 3.14159265358979323846
@@ -56,21 +58,34 @@ static void test_wagner_harmonic(void) {
   }
 }
 
+/* The Lee section (wagner/section.h) with mu = 100, a = -0.5, x_alpha = 0.25, r_alpha = 0.5,
+ * omega_ratio = 0.2, b = 1: the nondimensional structure of the coupling */
+static wg_model *lee_section(double mu, double a, double xa, wg_err *err) {
+  wg_section_params p;
+  wg_section_defaults(&p);
+  p.mu = mu, p.a = a, p.x_alpha = xa, p.r_alpha = 0.5, p.omega_ratio = 0.2;
+  return wg_section_new(&p, err);
+}
+
 /* growth rate per unit s of alpha in a coupled free response (log of successive maxima) */
-static double growth_rate(const wg_rom_section *sec, double vstar, double ds, long nsteps) {
+static double growth_rate(const wg_model *m, double vstar, double ds, long nsteps) {
   wg_err err;
-  double Ad[16], Bd[8];
-  wg_mat A, B;
-  wg_mat_init(&A, 4, 4, WG_REAL, Ad);
-  wg_mat_init(&B, 4, 2, WG_REAL, Bd);
-  if (wg_rom_section_matrices(sec, vstar, &A, &B, NULL, &err) != WG_OK) return NAN;
+  double Td[4], Pd[4];
+  wg_mat T, P;
+  wg_mat_init(&T, 2, 2, WG_REAL, Td);
+  wg_mat_init(&P, 2, 2, WG_REAL, Pd);
+  if (wg_block_section_maps(2, m->bref, &T, &P, &err) != WG_OK) return NAN;
   wg_loads_wagner wl;
   wg_loads ld;
-  wg_loads_wagner_init(&wl, &ld, sec->a, A1, B1, A2, B2, ds, &err);
+  wg_loads_wagner_init(&wl, &ld, -0.5, A1, B1, A2, B2, ds, &err);
+  wg_aero_block blk = {&ld, &T, &P};
+  wg_coupled *c = wg_coupled_new(m, 0, NULL, &blk, vstar, 1.0, &err);
+  if (c == NULL) return NAN;
   double x0[4] = {0.0, 0.01, 0.0, 0.0};
   double *X = malloc(sizeof(double) * 4 * (size_t)(nsteps + 1));
   long done;
-  wg_status st = wg_couple_run(&A, &B, &ld, x0, nsteps, X, NULL, &done, NULL, &err);
+  wg_status st = wg_coupled_run(c, x0, nsteps, X, NULL, &done, NULL, NULL, &err);
+  wg_coupled_free(c);
   if (st != WG_OK) {
     free(X);
     return NAN;
@@ -91,42 +106,133 @@ static double growth_rate(const wg_rom_section *sec, double vstar, double ds, lo
 }
 
 static void test_lee_flutter(void) {
-  wg_rom_section sec = {100.0, -0.5, 0.25, 0.5, 0.2, 0.0, 0.0};
+  wg_err err;
+  wg_model *m = lee_section(100.0, -0.5, 0.25, &err);
+  WG_CHECK(m != NULL);
+  if (m == NULL) return;
   double ds = 0.25;
   long nsteps = 16000;
   double lo = 6.0, hi = 6.6;
-  double glo = growth_rate(&sec, lo, ds, nsteps), ghi = growth_rate(&sec, hi, ds, nsteps);
+  double glo = growth_rate(m, lo, ds, nsteps), ghi = growth_rate(m, hi, ds, nsteps);
   WG_CHECK(glo < 0 && ghi > 0);
   for (int it = 0; it < 30 && hi - lo > 1e-5; it++) {
     double mid = 0.5 * (lo + hi);
-    if (growth_rate(&sec, mid, ds, nsteps) > 0) hi = mid;
+    if (growth_rate(m, mid, ds, nsteps) > 0) hi = mid;
     else lo = mid;
   }
+  wg_model_free(m);
   /* the continuous system's flutter speed, from its eigenvalues; the discrete scheme at about
    * 260 steps per cycle is second-order accurate: 1e-3 relative covers it with margin */
   fprintf(stderr, "coupled Wagner section flutters at V* = %.6f (continuous 6.285092)\n", 0.5 * (lo + hi));
   WG_CHECK_NEAR(0.5 * (lo + hi), 6.285092, 6.285092 * 1e-3);
 }
 
-static void test_section_checks(void) {
-  wg_rom_section sec = {100.0, -0.5, 0.25, 0.5, 0.2, 0.0, 0.0};
-  double Ad[16], Bd[8];
-  wg_mat A, B;
-  wg_mat_init(&A, 4, 4, WG_REAL, Ad);
-  wg_mat_init(&B, 4, 2, WG_REAL, Bd);
+static void test_coupler_checks(void) {
   wg_err err;
-  WG_CHECK_STATUS(wg_rom_section_matrices(&sec, -1.0, &A, &B, NULL, &err), WG_EARG);
-  WG_CHECK_MSG(&err, "V*");
-  sec.mu = 0.0;
-  WG_CHECK_STATUS(wg_rom_section_matrices(&sec, 5.0, &A, &B, NULL, &err), WG_EARG);
-  WG_CHECK_MSG(&err, "'mu'");
-  sec.mu = 100.0, sec.x_alpha = 0.6;
-  WG_CHECK_STATUS(wg_rom_section_matrices(&sec, 5.0, &A, &B, NULL, &err), WG_ENOTPD);
-  /* in vacuum-like limit (huge mu) the structure alone: omega_h, omega_alpha on s = V* tau */
-  sec = (wg_rom_section){1e300, 0.0, 0.0, 0.5, 0.2, 0.0, 0.0};
-  WG_CHECK_STATUS(wg_rom_section_matrices(&sec, 4.0, &A, &B, NULL, &err), WG_OK);
-  WG_CHECK_NEAR(WG_AT(&A, 2, 0), -0.04 / 16.0, 1e-15);
-  WG_CHECK_NEAR(WG_AT(&A, 3, 1), -1.0 / 16.0, 1e-15);
+  double Td[4], Pd[4];
+  wg_mat T, P, T3;
+  wg_mat_init(&T, 2, 2, WG_REAL, Td);
+  wg_mat_init(&P, 2, 2, WG_REAL, Pd);
+  wg_mat_init(&T3, 2, 1, WG_REAL, Td);
+  WG_CHECK_STATUS(wg_block_section_maps(2, 1.0, &T, &P, &err), WG_OK);
+  WG_CHECK_STATUS(wg_block_section_maps(2, -1.0, &T, &P, &err), WG_EARG);
+  WG_CHECK_MSG(&err, "semi-chord");
+  WG_CHECK_STATUS(wg_block_section_maps(2, 1.0, &T, &P, &err), WG_OK);
+  wg_loads_wagner wl;
+  wg_loads ld;
+  wg_loads_wagner_init(&wl, &ld, 0.0, A1, B1, A2, B2, 0.1, &err);
+  /* in the vacuum-like limit (huge mu) the structure alone: omega_h, omega_alpha on s = V* tau */
+  wg_model *m = lee_section(1e300, 0.0, 0.0, &err);
+  WG_CHECK(m != NULL);
+  if (m == NULL) return;
+  wg_aero_block blk = {&ld, &T, &P};
+  WG_CHECK(wg_coupled_new(m, 0, NULL, &blk, -1.0, 1.0, &err) == NULL);
+  WG_CHECK_MSG(&err, "speed V");
+  wg_aero_block bad = {&ld, &T3, &P};
+  WG_CHECK(wg_coupled_new(m, 0, NULL, &bad, 4.0, 1.0, &err) == NULL);
+  WG_CHECK_MSG(&err, "motion map must be 2x2");
+  wg_coupled *c = wg_coupled_new(m, 0, NULL, &blk, 4.0, 1.0, &err);
+  WG_CHECK(c != NULL);
+  if (c != NULL) {
+    const wg_mat *A, *B, *N;
+    wg_coupled_matrices(c, &A, &B, &N);
+    WG_CHECK_NEAR(WG_AT(A, 2, 0), -0.04 / 16.0, 1e-15);
+    WG_CHECK_NEAR(WG_AT(A, 3, 1), -1.0 / 16.0, 1e-15);
+    WG_CHECK_NEAR(WG_AT(A, 0, 2), 1.0, 0.0);
+    wg_coupled_free(c);
+  }
+  /* an element with internal states is refused */
+  wg_nl *bw = wg_nl_new(WG_NL_BOUCWEN, 2, &err);
+  bw->a[1] = 1.0, bw->bw_k = 1.0;
+  const wg_nl *els[1] = {bw};
+  WG_CHECK(wg_coupled_new(m, 1, els, &blk, 4.0, 1.0, &err) == NULL);
+  WG_CHECK_STATUS(err.status, WG_EUNSUPPORTED);
+  wg_nl_free(bw);
+  wg_model_free(m);
+}
+
+/* A relative cubic spring on alpha through the element path equals the same force written by
+ * hand as an extra load: the coupled Lee section (Wagner loads, beta = 3) against the raw march
+ * (wg_couple_run) of the same matrices with the spring added to the loads by a wrapping solver. */
+typedef struct spring_loads {
+  wg_loads *inner;
+  double beta, c; /* c = K_aa / (rho b^2 / 2 * 4 b^2) converts the moment into a C_m */
+} spring_loads;
+static wg_status sl_reset(void *ctx, const double *q0, wg_err *err) {
+  spring_loads *s = ctx;
+  return s->inner->reset(s->inner->ctx, q0, err);
+}
+static wg_status sl_step(void *ctx, const double *q, const double *qd, double *f, wg_err *err) {
+  spring_loads *s = ctx;
+  wg_status st = s->inner->step(s->inner->ctx, q, qd, f, err);
+  f[1] -= s->c * s->beta * q[1] * q[1] * q[1];
+  return st;
+}
+
+static void test_cubic_element(void) {
+  wg_err err;
+  wg_model *m = lee_section(100.0, -0.5, 0.25, &err);
+  if (m == NULL) return;
+  double Td[4], Pd[4];
+  wg_mat T, P;
+  wg_mat_init(&T, 2, 2, WG_REAL, Td);
+  wg_mat_init(&P, 2, 2, WG_REAL, Pd);
+  wg_block_section_maps(2, 1.0, &T, &P, &err);
+  double V = 6.6, ds = 0.25, beta = 3.0;
+  long ns = 4000;
+  wg_loads_wagner w1, w2;
+  wg_loads l1, l2;
+  wg_loads_wagner_init(&w1, &l1, -0.5, A1, B1, A2, B2, ds, &err);
+  wg_loads_wagner_init(&w2, &l2, -0.5, A1, B1, A2, B2, ds, &err);
+  wg_nl *cub = wg_nl_new(WG_NL_POLY, 2, &err);
+  cub->a[1] = 1.0, cub->order = 3, cub->k[3] = beta, cub->relative = 1;
+  const wg_nl *els[1] = {cub};
+  wg_aero_block blk = {&l1, &T, &P};
+  wg_coupled *c = wg_coupled_new(m, 1, els, &blk, V, 1.0, &err);
+  WG_CHECK(c != NULL);
+  wg_aero_block blk0 = {&l2, &T, &P};
+  wg_coupled *c0 = wg_coupled_new(m, 0, NULL, &blk0, V, 1.0, &err);
+  double *X1 = malloc(sizeof(double) * 4 * (size_t)(ns + 1)), *X2 = malloc(sizeof(double) * 4 * (size_t)(ns + 1));
+  double x0[4] = {0.0, 0.2, 0.0, 0.0};
+  long done;
+  if (c != NULL && c0 != NULL) {
+    WG_CHECK_STATUS(wg_coupled_run(c, x0, ns, X1, NULL, &done, NULL, NULL, &err), WG_OK);
+    const wg_mat *A, *B, *N;
+    wg_coupled_matrices(c0, &A, &B, &N);
+    /* K_aa = pi mu r_a^2 (b = 1, rho = 1, omega_alpha = 1): the spring moment as a C_m is
+     * -beta K_aa alpha^3 / (rho V^2 b^2 / 2 * 4 b^2) */
+    spring_loads sl = {&l2, beta, PI * 100.0 * 0.25 / (2.0 * V * V)};
+    wg_loads ls = {2, 2, ds, &sl, sl_reset, sl_step};
+    WG_CHECK_STATUS(wg_couple_run(A, B, &ls, x0, ns, X2, NULL, &done, NULL, NULL, &err), WG_OK);
+    double e = 0.0, amax = 0.0;
+    for (long k = 0; k <= ns; k++) e = fmax(e, fabs(X1[4 * k + 1] - X2[4 * k + 1])), amax = fmax(amax, fabs(X2[4 * k + 1]));
+    WG_CHECK(e <= 1e-12 * amax);
+    WG_CHECK(amax > 0.05); /* the spring limits the growth above flutter: an oscillation remains */
+  }
+  free(X1), free(X2);
+  wg_coupled_free(c), wg_coupled_free(c0);
+  wg_nl_free(cub);
+  wg_model_free(m);
 }
 
 /* A known nonlinear ARX system y_k = 0.5 y_{k-1} - 0.2 y_{k-2} + tanh(u_k) - 0.3 u_{k-1}^2 */
@@ -225,7 +331,8 @@ static void test_narx(void) {
 
 int main(void) {
   test_wagner_harmonic();
-  test_section_checks();
+  test_coupler_checks();
+  test_cubic_element();
   test_lee_flutter();
   test_narx();
   return wg_test_report("test_rom");

@@ -199,3 +199,76 @@ describe("wagner.rom training and files", function()
     assert.error_matches(function() rom.load("/nonexistent/x.json") end, "cannot open")
   end)
 end)
+
+describe("a modal model coupled to a discrete-time aerodynamics block (wagner.rom.simulate)", function()
+  -- The section's own M, B, K written in another basis, eta = Phi xi (xi: two "modal"
+  -- coordinates mixing plunge and pitch), as a plain wagner.model.polynomial with no
+  -- aerodynamics: M~ = Phi^T M Phi (likewise B, K), motion map T Phi, load map Phi^T P, and the
+  -- pitch spring as an element on the channel alpha = Phi(2, :) xi with the absolute
+  -- coefficient beta K_alpha. Nothing of the section is shared with the modal model but its
+  -- matrices, so the same LCO out of both checks the block's maps and the element path.
+  local lee_p = { mu = 100, a = -0.5, x_alpha = 0.25, r_alpha = 0.5, omega_ratio = 0.2 }
+  local sec = rom.section(lee_p)
+  local M, B, K = sec.model:matrices()
+  local Phi = wg.mat.new { { 1.0, 0.4 }, { -0.3, 1.0 } }
+  local Pt = Phi:t()
+  local modal = wg.model.polynomial { M = Pt * M * Phi, B = Pt * B * Phi, K = Pt * K * Phi,
+    Q = { wg.mat.zeros(2, 2) }, bref = 1, rho = 1 }
+  local T0, P0 = rom.section_maps(2, 1)
+  local beta = 3
+  local ds = 0.25
+
+  it("gives the section's LCO (cubic pitch spring, Wagner loads)", function()
+    local V, steps = 6.6, 12000
+    local ref = sec:simulate { vstar = V, loads = rom.wagner_loads { a = -0.5, ds = ds }, steps = steps,
+      alpha0 = 0.05, springs = { alpha = { [3] = beta } }, progress = false }
+    local cub = wg.nl.poly { a = { Phi(2, 1), Phi(2, 2) }, k = { 0, 0, beta * K(2, 2) } }
+    -- x0: alpha0 = 0.05 rad, h0 = 0, i.e. xi0 = Phi^-1 (0, 0.05)
+    local xi0 = Phi:solve(wg.mat.new { 0, 0.05 })
+    local tr = rom.simulate { model = modal, loads = rom.wagner_loads { a = -0.5, ds = ds }, p = V, steps = steps,
+      motion = T0 * Phi, load_map = Pt * P0, elements = { cub }, x0 = { xi0(1), xi0(2), 0, 0 }, progress = false }
+    assert.same({ "q1", "q2", "q1_dot", "q2_dot", "cl", "cm" }, tr:names())
+    local X, Xr = tr:states(), ref:states()
+    local amax, emax = 0, 0
+    for k = steps // 2, steps + 1 do
+      local alpha = Phi(2, 1) * X(k, 1) + Phi(2, 2) * X(k, 2)
+      amax = math.max(amax, math.abs(Xr(k, 2)))
+      emax = math.max(emax, math.abs(alpha - Xr(k, 2)), math.abs(X(k, 6) - Xr(k, 6)))
+    end
+    assert.is_true(amax > 0.05, "an LCO of amplitude " .. amax)
+    -- the same arithmetic up to rounding in another basis (LAPACK solves with other matrices)
+    assert.is_true(emax <= 1e-8 * amax, ("max difference %.3g of %.3g"):format(emax, amax))
+  end)
+
+  it("flutters at the p-method's speed of the continuous section within the scheme's 0.5%", function()
+    local p = wg.flutter.p(wg.model.section(lee_p), { V = wg.linspace(0.5, 8, 40) })
+    local vp = p.flutter[1].V
+    local function rate(V)
+      local tr = rom.simulate { model = modal, loads = rom.wagner_loads { a = -0.5, ds = 1.5 }, p = V, steps = 3000,
+        motion = T0 * Phi, load_map = Pt * P0, x0 = { 0.01, 0.01, 0, 0 }, progress = false }
+      local g = rom.growth_rate(tr, "q1")
+      tr:close()
+      return g ~= g and -math.huge or g
+    end
+    local lo, hi = 6.0, 6.6
+    assert.is_true(rate(lo) < 0 and rate(hi) > 0)
+    while hi - lo > 1e-4 * hi do
+      local mid = 0.5 * (lo + hi)
+      if rate(mid) > 0 then hi = mid else lo = mid end
+    end
+    local v = 0.5 * (lo + hi)
+    assert.is_true(math.abs(v - vp) <= 5e-3 * vp, ("modal %.5f, p-method %.5f"):format(v, vp))
+  end)
+
+  it("refuses a model without maps, aerodynamic elements and bad maps, naming them", function()
+    local L = rom.wagner_loads { a = -0.5, ds = 1 }
+    assert.error_matches(function() rom.simulate { model = modal, loads = L, p = 6, x0 = { 0, 0, 0, 0 }, steps = 5 } end,
+      "wagner.rom.simulate: options 'motion' .* required for a polynomial model")
+    assert.error_matches(function() rom.simulate { model = modal, loads = L, p = 6, x0 = { 0, 0, 0, 0 }, steps = 5,
+      motion = wg.mat.zeros(2, 3), load_map = P0 } end, "motion map must be 2x2")
+    assert.error_matches(function() rom.simulate { model = modal, loads = L, p = -1, x0 = { 0, 0, 0, 0 }, steps = 5,
+      motion = T0, load_map = P0 } end, "option 'p' must be a finite number > 0")
+    assert.error_matches(function() sec:simulate { vstar = 6, loads = L, steps = 5,
+      elements = { wg.nl.stall { a = { 0, 1 }, d = { 1, 1 }, w = { 1, 1 }, c3 = 1 } } } end, "aerodynamic")
+  end)
+end)

@@ -1,6 +1,6 @@
-/* Discrete-time aerodynamic reduced-order models (Zhang, Wang, Ye & Quan, seed 002):
+/* Discrete-time aerodynamic reduced-order models (Zhang, Wang, Ye & Quan 2012):
  * load solvers, the recursive RBF (NARX) network, and the coupling of a linear structure with
- * any load solver by the hybrid linear multistep scheme of seed Eq. (10).
+ * any load solver by the hybrid linear multistep scheme of their Eq. (10).
  *
  * Time. Everything here runs on the aerodynamic time s = V t / b (semi-chords travelled), at a
  * fixed step ds. A discrete-time ROM is tied to the step it was trained at (seed Sec. III), and
@@ -17,13 +17,9 @@
  * (Jones) aerodynamics of a typical section (wg_loads_wagner), the Leishman-Beddoes dynamic
  * stall model (wg_loads_lb, wagner/lb.h) and a trained NARX network (wg_narx_loads).
  *
- * Coupling (wg_couple_run). The structure is x' = A x + B f with x = (q, dq/ds) (A, B from
- * wg_rom_section_matrices for a section); seed Eq. (10) with the loads evaluated once per step:
- *     f_n = loads(q_n, q'_n)
- *     x~      = x_n + ds [ (3 A x_n - A x_{n-1}) / 2 + B (3 f_n - f_{n-1}) / 2 ]
- *     x_{n+1} = x_n + ds [ (A x_n + A x~) / 2     + B (3 f_n - f_{n-1}) / 2 ]
- * (the corrector is the trapezoidal rule with f_{n+1} extrapolated as 2 f_n - f_{n-1}, Eq. 9).
- * The first step has no history: x_{-1} = x_0 and f_{-1} = f_0.
+ * Coupling. wagner/couple.h places a load solver on any structure (a wg_model's M, B, K and
+ * nonlinear elements) through a motion map and a load map, and marches the two by Eq. (10) of
+ * Zhang et al. (2012); wg_couple_run below is the same march on raw state matrices.
  */
 #ifndef WAGNER_ROM_H
 #define WAGNER_ROM_H
@@ -99,56 +95,16 @@ wg_status wg_rom_rates(const wg_mat *Q, double ds, wg_mat *R, wg_err *err);
 wg_status wg_loads_drive(wg_loads *ld, const wg_mat *Q, const wg_mat *Qd, wg_mat *F, double *work,
                          wg_err *err);
 
-/* ---- typical section structure --------------------------------------------------------- */
-
-typedef struct wg_rom_section {
-  double mu;          /* mass ratio m / (pi rho b^2) */
-  double a;           /* elastic axis, semi-chords aft of mid-chord */
-  double x_alpha;     /* centre of mass aft of the elastic axis / b */
-  double r_alpha;     /* radius of gyration about the elastic axis / b */
-  double omega_ratio; /* omega_h / omega_alpha */
-  double zeta_h, zeta_alpha;
-} wg_rom_section;
-
-/* The section of seed 002 Sec. III on the time s: with M = [1 x_a; x_a r_a^2],
- * K = diag(wbar^2, r_a^2), G = diag(2 zeta_h wbar, 2 zeta_a r_a^2) (the tau = w_alpha t forms),
- *     M q'' + (G / V*) q' + (K / V*^2) q = (1 / (pi mu)) [-C_l; 2 C_m],
- * so A (4 x 4) = [0 I; -M^-1 K / V*^2, -M^-1 G / V*] and B (4 x 2) = [0; M^-1 P / (pi mu)],
- * P = diag(-1, 2); N (4 x 2, may be NULL) = [0; -M^-1 K / V*^2] maps springs relative to the
- * linear stiffness (wg_couple_opts). The caller creates A, B, N (4x4, 4x2, 4x2 real). */
-wg_status wg_rom_section_check(const wg_rom_section *p, wg_err *err);
-wg_status wg_rom_section_matrices(const wg_rom_section *p, double vstar, wg_mat *A, wg_mat *B,
-                                  wg_mat *N, wg_err *err);
-
-/* ---- coupling -------------------------------------------------------------------------- */
+/* ---- coupling of raw state matrices ------------------------------------------------------ */
 
 typedef void (*wg_couple_progress)(void *ud, long step, long nsteps);
 
-/* Options of wg_couple_run (NULL: none of them).
- * Structural polynomial springs: with N (nx x nq) and springs (nq x 4, row-major: the
- * coefficients of q_i^2 .. q_i^5 for coordinate i), the structure is
- *     x' = A x + B f + N r(q),   r_i = sum_p springs[4 i + p - 2] q_i^p   (p = 2..5),
- * and r is treated like the loads: evaluated once per step and extrapolated in the corrector
- * (it is part of the seed's "nonlinear load" r = f(x) - A x). For a section N is the third
- * output of wg_rom_section_matrices, so that springs are relative to the linear stiffness
- * (Lee et al.'s K_alpha (alpha + beta alpha^3) is springs[4 + 1] = beta). */
-typedef struct wg_couple_opts {
-  const wg_mat *N;
-  const double *springs;
-  wg_couple_progress progress;
-  void *progress_ud;
-} wg_couple_opts;
-
-/* Runs nsteps steps of seed Eq. (10) from x0 (nx = A->m values, x = (q, q', extra states);
- * the loads read x[0 .. nq) and x[nq .. 2 nq)). The loads are reset at q0 = x0[0..nq) first.
- * Writes X (nsteps + 1 rows of nx, row-major: X[k * nx + i]) and, when F is not NULL, the
- * loads F[k * nf + j] (the last row is the load at the final state, from one extra call).
- * Polls wg_interrupted() every 256 steps. *done is the number of rows holding both a state and
- * its load (nsteps + 1 on success); on WG_EINTR, or on WG_ENONFINITE when a state or load is
- * not finite, the rows before *done are valid. */
+/* The Eq. (10) march of wagner/couple.h on a structure given directly as x' = A x + B f
+ * (x = (q, dq/ds, extra states); the loads read x[0 .. nq) and x[nq .. 2 nq)), for structures
+ * that are not a wg_model. X, F, *done, progress and the polling as wg_coupled_run. */
 wg_status wg_couple_run(const wg_mat *A, const wg_mat *B, wg_loads *ld, const double *x0,
-                        long nsteps, double *X, double *F, long *done, const wg_couple_opts *opts,
-                        wg_err *err);
+                        long nsteps, double *X, double *F, long *done, wg_couple_progress progress,
+                        void *progress_ud, wg_err *err);
 
 /* ---- recursive RBF network (NARX) ------------------------------------------------------- */
 

@@ -84,29 +84,49 @@ wagner.rbf.load. NaN/Inf in it are refused with the key named.]] },
 -- The ROM workflow (wagner.rom, wagner.NARX, wagner.Loads; engine/rom/{narx,couple,lb_loads}.c,
 -- engine/bind/l_rom.c, lua/wagner/rom.lua). docs/methods/rbf-roms.md has the equations.
 local flow = {
+  { name = "wagner.rom.simulate", sig = "tr = wagner.rom.simulate{model =, loads =, p = (V, U, vstar), rho =, elements = {...}, motion =, load_map =, x0 =, steps =, names =, progress = true}",
+    summary = "A discrete-time aerodynamics block (a load solver seen through a motion map and a load map) coupled to any model's structure and nonlinear elements by Zhang et al. (2012) Eq. (10): a Trajectory on s = V t / bref of the coordinates, their rates d/ds and the loads.",
+    text = [[The structure is the model's M, B, K (its own aerodynamics is not used) with the elements added
+by Model:add and those in elements (structural wagner.nl elements without internal states:
+poly, cubic, freeplay, pwl, friction; relative coefficients scale by a^T K a as in Model:system;
+stall and Bouc-Wen are refused). Elements need a model with a time-domain form (they are
+composed by wagner.system). motion (nq x n) maps the model's coordinates to the inputs of the
+loads, q = T eta; load_map (n x nf) maps the load coefficients to generalized forces,
+f = (rho V^2 / 2) P c; both default, for a typical section, to wagner.rom.section_maps. p is the
+speed (m/s; the reduced velocity V* for a nondimensional section; V, U and vstar are aliases),
+rho defaults to the model's density. x0: 2n values (or named states {alpha = 0.1}). Ctrl-C keeps
+the rows computed (tr:status() = "interrupted"). wagner/couple.h has the equations.]] },
+  { name = "wagner.rom.couple_model", sig = "tr = wagner.rom.couple_model{model =, system =, loads =, T =, P =, V =, rho =, x0 =, steps =, names =, progress =}",
+    summary = "The core of wagner.rom.simulate: the elements are those of system (wagner.system(model, {elements = ...})), T and P the maps, V the speed.", text = "" },
+  { name = "wagner.rom.coupled_matrices", sig = "A, Bc, N = wagner.rom.coupled_matrices{model =, system =, loads =, T =, P =, V =, rho =}",
+    summary = "The matrices of the coupled structure on s: x' = A x + Bc c + N f_nl, A = [0 I; -(b/V)^2 M^-1 K, -(b/V) M^-1 B], Bc = [0; (rho b^2 / 2) M^-1 P], N = [0; (b/V)^2 M^-1].", text = "" },
+  { name = "wagner.rom.section_maps", sig = "T, P = wagner.rom.section_maps(n, b)",
+    summary = "The block maps of a typical section with n = 2 or 3 coordinates (h in m, alpha [, beta]) and semi-chord b: T = [1/b 0 ..; 0 1 ..] (q = (h/b, alpha)), P = [-2b 0; 0 4b^2; 0 0] (lift on h, moment about the elastic axis on alpha).", text = "" },
   { name = "wagner.rom.section", sig = "sec = wagner.rom.section{mu =, a =, x_alpha =, r_alpha =, omega_ratio =, zeta_h = 0, zeta_alpha = 0}",
-    summary = "A pitch-plunge section structure on the aerodynamic time s = V t / b (seed 002 Sec. III), checked at construction.",
-    text = [[M q'' + (G/V*) q' + (K/V*^2) q = (1/(pi mu)) [-C_l; 2 C_m], q = (h/b, alpha), h down, C_m about
-the elastic axis. Methods: sec:matrices(vstar), sec:simulate{...}, sec:params().]] },
+    summary = "The nondimensional pitch-plunge section (b = 1, omega_alpha = 1, rho = 1) as a wagner.model.section (sec.model), for coupling with load solvers on the aerodynamic time s = V t / b (Zhang et al. 2012, Sec. III), checked at construction.",
+    text = [[On s: M q'' + (G/V*) q' + (K/V*^2) q = (1/(pi mu)) [-C_l; 2 C_m], q = (h/b, alpha), h down, C_m
+about the elastic axis. Methods: sec:matrices(vstar), sec:simulate{...}, sec:params(); sec.model
+is the wagner.Model (Model:add elements to it, or pass elements to simulate).]] },
   { name = "wagner.rom.Section.matrices", sig = "A, B, N = sec:matrices(vstar)",
-    summary = "The 4x4 A, 4x2 B and 4x2 N of x' = A x + B (C_l, C_m) + N r(q), x = (h/b, alpha, h'/b, alpha'), ' = d/ds; N maps springs relative to the linear stiffness.", text = "" },
+    summary = "The 4x4 A, 4x2 B and 4x2 N of x' = A x + B (C_l, C_m) + N r(q), x = (h/b, alpha, h'/b, alpha'), ' = d/ds; N maps springs r relative to the linear stiffness (N = [0; -M^-1 K / V*^2]).", text = "" },
   { name = "wagner.rom.Section.params", sig = "t = sec:params()", summary = "The section's parameters as a plain table.", text = "" },
-  { name = "wagner.rom.Section.simulate", sig = "tr = sec:simulate{vstar =, loads =, steps =, x0 = | alpha0 =, h0 =, springs =, progress = true}",
-    summary = "The section coupled with a load solver by seed Eq. (10) at the solver's step: a Trajectory on s with h, alpha, hdot, alphadot, cl, cm.",
+  { name = "wagner.rom.Section.simulate", sig = "tr = sec:simulate{p = | vstar =, loads =, steps =, x0 = | alpha0 =, h0 =, springs =, elements =, progress = true}",
+    summary = "The section coupled with a load solver (wagner.rom.simulate) at the solver's step: a Trajectory on s with h, alpha, hdot, alphadot, cl, cm.",
     text = [[Starts at rest (zero rates) at (h0, alpha0) unless x0 (4 values) is given. Ctrl-C returns the
 part computed, with tr:status() = "interrupted". springs = {alpha = {[3] = beta}, h = {...}}:
 polynomial springs (powers 2..5) relative to the linear stiffness, K_alpha (alpha + beta alpha^3)
-as in Lee et al.; they are part of the extrapolated nonlinear load of Eq. (10).]] },
+as in Lee et al., run as wagner.nl.poly elements (relative = true); elements = {...}: further
+structural wagner.nl elements. Both are part of the extrapolated nonlinear load of Eq. (10).]] },
   { name = "wagner.rom.section_matrices", sig = "A, B, N = wagner.rom.section_matrices(params, vstar)",
-    summary = "The core of Section:matrices: A, B, N from a parameter table.", text = "" },
-  { name = "wagner.rom.couple", sig = "tr = wagner.rom.couple{A =, B =, loads =, x0 =, steps =, names =, N =, springs =, progress = true}",
-    summary = "Any linear structure x' = A x + B f coupled with a load solver by the hybrid multistep scheme of seed Eq. (10); returns a Trajectory on s of the states followed by the loads.",
+    summary = "Deprecated: wagner.rom.section(params):matrices(vstar).", text = "" },
+  { name = "wagner.rom.couple", sig = "tr = wagner.rom.couple{A =, B =, loads =, x0 =, steps =, names =, progress = true}",
+    summary = "A structure given as raw matrices x' = A x + B f coupled with a load solver by Eq. (10) of Zhang et al. (2012) (the march of wagner.rom.simulate); returns a Trajectory on s of the states followed by the loads.",
     text = [[The loads read x[1..nq] (coordinates) and x[nq+1..2nq] (their rates); f is evaluated once
 per step and extrapolated (2 f_n - f_{n-1}) in the trapezoidal corrector; the first step starts
 with x_{-1} = x_0, f_{-1} = f_0. names names the nx states and nf loads. A non-finite state or
-load raises with the step; Ctrl-C keeps the rows computed (status "interrupted"). Structural
-polynomial springs: springs = {{[p] = c, ...} per coordinate} (p = 2..5) with N (nx x nq) add
-N r(q), r_i = sum c_p q_i^p, evaluated once per step and extrapolated like the loads.]] },
+load raises with the step; Ctrl-C keeps the rows computed (status "interrupted"). Nonlinear
+structure: couple a model with elements (wagner.rom.simulate); the N, springs options of this
+function are gone.]] },
   { name = "wagner.rom.wagner_loads", sig = "L = wagner.rom.wagner_loads{a =, ds =, A1 = 0.165, b1 = 0.0455, A2 = 0.335, b2 = 0.3}",
     summary = "Linear unsteady aerodynamics of a pitch-plunge section as a discrete load solver: Theodorsen's non-circulatory terms and Wagner's function (Jones' coefficients by default).",
     text = [[Inputs q = (h/b, alpha) and their s-rates; outputs (C_l, C_m about the elastic axis). The lag
