@@ -182,9 +182,9 @@ void wg_rbf_read_opts(lua_State *L, int idx, const char *fn, wg_rbf_opts *o, int
   lua_Integer seed = wg_optinteger(L, idx, "seed", 1, fn);
   if (seed < 0) wg_error(L, fn, "option 'seed' = %lld; it must be >= 0", (long long)seed);
   o->seed = (uint64_t)seed;
-  lua_Integer it = wg_optinteger(L, idx, "kmeans_maxit", 100, fn);
+  lua_Integer it = wg_optinteger(L, idx, "max_iter", 100, fn); /* also the old kmeans_maxit */
   if (it < 1 || it > INT_MAX)
-    wg_error(L, fn, "option 'kmeans_maxit' = %lld; it must be >= 1", (long long)it);
+    wg_error(L, fn, "option 'max_iter' = %lld; it must be >= 1", (long long)it);
   o->kmeans_maxit = (int)it;
 }
 
@@ -197,7 +197,7 @@ static int rbf_train(lua_State *L) {
   const char *fn = "wagner.rbf.train";
   static const char *const allowed[] = {"method", "centres",      "sigma", "sigma_scale",
                                         "lambda", "rcond",        "bias",  "normalize",
-                                        "seed",   "kmeans_maxit", NULL};
+                                        "seed",   "max_iter", NULL};
   wg_checknargs(L, 3, fn);
   lua_settop(L, 3); /* opts stays at 3 whatever checkdata pushes */
   wg_mat *X = checkdata(L, 1, fn, "X", 0);
@@ -381,7 +381,7 @@ static int rbf_info(lua_State *L) {
   setnum(L, "lambda", i.lambda);
   setint(L, "rank", i.rank);
   setnum(L, "train_rms", i.train_rms);
-  setint(L, "kmeans_iters", i.kmeans_iters);
+  setint(L, "iterations", i.kmeans_iters);
   setint(L, "bytes", (lua_Integer)i.bytes);
   setnum(L, "weight_norm", wg_rbf_weight_norm(net));
   return 1;

@@ -34,7 +34,7 @@ void wg_rbf_push_table(lua_State *L, const wg_rbf *net);
 wg_rbf *wg_rbf_from_table_at(lua_State *L, int idx, const char *fname);
 
 /* Reads the network options of the options table at idx (method, sigma, sigma_scale, lambda,
- * rcond, bias, normalize, seed, kmeans_maxit; not centres) into *o, defaults for the absent
+ * rcond, bias, normalize, seed, max_iter (old name kmeans_maxit); not centres) into *o, defaults for the absent
  * ones, raising "<fname>: option 'x' ..." for bad values; *given says whether method was given. */
 void wg_rbf_read_opts(lua_State *L, int idx, const char *fname, wg_rbf_opts *o, int *given);
 

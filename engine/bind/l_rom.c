@@ -59,7 +59,7 @@ static int l_narx_train(lua_State *L) {
   luaL_checktype(L, 2, LUA_TTABLE);
   static const char *const allowed[] = {"m", "n", "ds", "linear", "rates", "method", "sigma_scale", "centres", "sigma",
                                         "lambda", "rcond", "bias", "normalize", "seed",
-                                        "kmeans_maxit", NULL};
+                                        "max_iter", NULL};
   wg_checkoptions(L, 2, fn, allowed);
   int nrec = (int)luaL_len(L, 1);
   if (nrec < 1) return wg_argerr(L, fn, 1, "no training records (an empty list)");

@@ -239,6 +239,8 @@ double *wg_checknumbers(lua_State *L, int idx, const char *what, int *len, const
 static const char *const renamed[][3] = {
     {"wagner.cont.", "max_newton", "max_iter"},
     {"wagner.cont.", "newton_tol", "tol"},
+    {"wagner.rbf.", "kmeans_maxit", "max_iter"},
+    {"wagner.rom.", "kmeans_maxit", "max_iter"},
     {NULL, NULL, NULL},
 };
 

@@ -17,6 +17,19 @@ for k, v in pairs(core.rbf) do if k ~= "check_data" then M[k] = v end end
 
 local RBF = core.RBF
 
+-- RBF:info's count of k-means iterations is `iterations`; the old field name still reads
+-- (with one deprecation warning)
+local info_c = RBF.info
+local INFO_MT = { __index = function(t, k)
+  if k == "kmeans_iters" then
+    core.deprecated("RBF:info", "kmeans_iters", "iterations")
+    return rawget(t, "iterations")
+  end
+end }
+function RBF.info(...)
+  return setmetatable(info_c(...), INFO_MT)
+end
+
 -- {====================================================================== sweeps
 
 local function fail(fn, fmt, ...) error(fn .. ": " .. string.format(fmt, ...), 3) end

@@ -280,7 +280,7 @@ function rom.sweep(o)
       local lopts = { state = "alpha", tol = o.tol or 1e-3, npeaks = o.npeaks }
       if o.t_skip then lopts.t_skip = o.t_skip * tr:times()(#tr) end
       local r = rom.lco(tr, v, lopts)
-      rows[#rows + 1] = { vstar = v, kind = r.kind, amp_h = r.amp_h, amp_alpha = r.amp_alpha,
+      rows[#rows + 1] = { p = v, vstar = v, kind = r.kind, amp_h = r.amp_h, amp_alpha = r.amp_alpha,
         freq_ratio = r.freq_ratio, mean_alpha = r.mean_alpha }
       tr:close()
     end)
@@ -418,8 +418,9 @@ function rom.self_excited(o)
   for _, key in ipairs { "sub", "sup" } do
     local c = o[key]
     if c ~= nil then
-      check_table(fn, c, 1, { "vstar", "alpha0", "h0", "x0", "steps", "stop_alpha" })
-      local tr = o.section:simulate { vstar = c.vstar, loads = o.loads, steps = c.steps,
+      check_table(fn, c, 1, { "p", "vstar", "alpha0", "h0", "x0", "steps", "stop_alpha" })
+      local v = c.p or c.vstar
+      local tr = o.section:simulate { p = v, loads = o.loads, steps = c.steps,
         alpha0 = c.alpha0, h0 = c.h0, x0 = c.x0 }
       if tr:status() == "interrupted" then err(fn, "interrupted") end
       local last = #tr
@@ -433,7 +434,7 @@ function rom.self_excited(o)
         end
       end
       local rec = rom.record(tr, { y = { "cl", "cm" }, to = last, rates = rates })
-      rec.source = { kind = "self-excited " .. key .. "critical", vstar = c.vstar, alpha0 = c.alpha0 or 0,
+      rec.source = { kind = "self-excited " .. key .. "critical", p = v, vstar = v, alpha0 = c.alpha0 or 0,
         h0 = c.h0 or 0, steps = rec.u:nrows() - 1, loads = o.loads:info().kind }
       recs[#recs + 1] = rec
       trs[#trs + 1] = tr
@@ -775,6 +776,13 @@ function NARX:to_table(meta)
     narx = { inputs = i.inputs, outputs = i.outputs, m = i.m, n = i.n, ds = i.ds, samples = i.samples,
       linear = self:linear_part(), rates = i.rates },
     network = self:network_table(), metadata = meta or {} }
+end
+
+--- rom.narx_from_table(network_table, narx_fields) -> NARX (deprecated: rom.from_table of the
+-- whole wagner-rom table)
+function rom.narx_from_table(net, fields)
+  core.deprecated("wagner.rom.narx_from_table", "wagner.rom.narx_from_table", "wagner.rom.from_table")
+  return core.rom.narx_from_table(net, fields)
 end
 
 --- rom.from_table(t) -> NARX, metadata

@@ -501,7 +501,7 @@ describe("RBF argument checking", function()
     refuses({ T, "option 'rcond' = 2" }, wg.rbf.train, X, Y, { rcond = 2 })
     refuses({ T, "option 'bias' must be a boolean, got number" }, wg.rbf.train, X, Y, { bias = 1 })
     refuses({ T, "option 'seed' = -3" }, wg.rbf.train, X, Y, { method = "random", centres = 3, seed = -3 })
-    refuses({ T, "option 'kmeans_maxit' = 0" }, wg.rbf.train, X, Y, { kmeans_maxit = 0 })
+    refuses({ T, "option 'max_iter' = 0" }, wg.rbf.train, X, Y, { max_iter = 0 })
     refuses({ T, "expected at most 3 arguments, got 4" }, wg.rbf.train, X, Y, {}, 1)
     -- one sample: d_max = 0, the default spread is refused by the core, with fn's name
     refuses({ T, "one sample gives d_max = 0" }, wg.rbf.train, { 1 }, { 2 })
@@ -572,5 +572,53 @@ describe("RBF argument checking", function()
       net = n2
     end
     refuses({ "attempt to use a closed wagner.RBF" }, net.eval, net, { 1, 2 })
+  end)
+end)
+
+describe("RBF and NARX names (issue 12)", function()
+  it("max_iter is the k-means limit; kmeans_maxit still works, as max_iter", function()
+    local X, Y = {}, {}
+    for i = 1, 80 do
+      local x = { math.sin(i), math.cos(3 * i) }
+      X[i], Y[i] = x, { x[1] * x[2] }
+    end
+    -- one iteration of Lloyd's method against many: the limit is read, under either name
+    local a = wg.rbf.train(X, Y, { method = "kmeans", centres = 10, seed = 3, max_iter = 1 })
+    local b = wg.rbf.train(X, Y, { method = "kmeans", centres = 10, seed = 3, kmeans_maxit = 1 })
+    local c = wg.rbf.train(X, Y, { method = "kmeans", centres = 10, seed = 3, max_iter = 100 })
+    assert.equal(1, a:info().iterations)
+    assert.equal(a:info().train_rms, b:info().train_rms)
+    assert.is_true(c:info().iterations > 1)
+    assert.equal(c:info().iterations, c:info().kmeans_iters) -- the old field name, deprecated
+    assert.error_matches(function() wg.rbf.train(X, Y, { method = "kmeans", centres = 10, max_iter = 1, kmeans_maxit = 1 }) end,
+      "kmeans_maxit")
+  end)
+
+  it("ROM rows and records carry p with vstar as its alias", function()
+    local rom = wg.rom
+    local sec = rom.section { mu = 100, a = -0.5, x_alpha = 0.25, r_alpha = 0.5, omega_ratio = 0.2 }
+    local L = rom.wagner_loads { a = -0.5, ds = 1 }
+    local rows = rom.sweep { section = sec, loads = L, vstars = { 7 }, steps = 300, alpha0 = 0.01, progress = false }
+    assert.equal(7, rows[1].p)
+    assert.equal(7, rows[1].vstar)
+    local recs = rom.self_excited { section = sec, loads = L, sub = { p = 5, alpha0 = 0.02, steps = 50 } }
+    assert.equal(5, recs[1].source.p)
+    assert.equal(5, recs[1].source.vstar)
+    local a = sec:simulate { p = 6, loads = L, steps = 20, alpha0 = 0.01, progress = false }
+    local b = sec:simulate { vstar = 6, loads = L, steps = 20, alpha0 = 0.01, progress = false }
+    assert.equal(0, (a:states() - b:states()):abs():max())
+  end)
+
+  it("narx_from_table still rebuilds a network (deprecated for from_table)", function()
+    local U, Y = wg.mat.zeros(40, 1), wg.mat.zeros(40, 1)
+    for k = 1, 40 do
+      U:set(k, 1, math.sin(0.3 * k))
+      Y:set(k, 1, 0.5 * U(k, 1) + (k > 1 and 0.2 * Y(k - 1, 1) or 0))
+    end
+    local net = wg.rom.narx_train({ { u = U, y = Y } }, { m = 1, n = 1, ds = 1, method = "ols", centres = 5 })
+    local t = net:to_table()
+    local a = wg.rom.narx_from_table(t.network, t.narx)
+    local b = wg.rom.from_table(t)
+    assert.equal(0, (a:predict(U, Y) - b:predict(U, Y)):abs():max())
   end)
 end)

@@ -2,14 +2,14 @@
 -- engine/rom/rbf.c, engine/bind/l_rbf.c, lua/wagner/rbf.lua) and the recursive NARX ROMs built
 -- on them.
 local entries = {
-  { name = "wagner.rbf.train", sig = "net = wagner.rbf.train(X, Y [, {method =, centres =, sigma =, sigma_scale =, lambda =, rcond =, bias =, normalize =, seed =, kmeans_maxit =}])",
+  { name = "wagner.rbf.train", sig = "net = wagner.rbf.train(X, Y [, {method =, centres =, sigma =, sigma_scale =, lambda =, rcond =, bias =, normalize =, seed =, max_iter =}])",
     summary = "Trains a Gaussian RBF network y = f(x) on N samples: X is N x s, Y is N x l (wagner matrices, one sample per row, or Lua lists of rows; a list of numbers is one column).",
     text = [[y_k = ymu_k + ysc_k (sum_j W(j,k) exp(-|xn - c_j|^2 / (2 sigma^2)) [+ W(m+1,k)]),
 xn = (x - xmu) / xsc: inputs and outputs are normalised inside the network by the training data's
 per-component mean and population standard deviation (normalize = false: none).
 method: "all" (default; the regularization network, one centre per sample, m = N), "random" (m
 distinct samples drawn with seed), "kmeans" (Lloyd's iteration from a k-means++ start, at most
-kmeans_maxit = 100 iterations), "ols" (orthogonal least squares forward selection, multi-output
+max_iter = 100 iterations; the old name kmeans_maxit still works, deprecated), "ols" (orthogonal least squares forward selection, multi-output
 error-reduction ratio). centres = m (1..N) is required for the last three and refused for "all".
 sigma: the spread in normalised units; default sigma_scale * d_max / sqrt(2 m) (seed 002's rule,
 sigma_scale = 1), d_max the largest distance between the centres (between all samples for OLS).
@@ -20,7 +20,7 @@ rcond < 0, the default, is machine precision), or with lambda > 0 the Tikhonov s
 min |Phi W - Yn|^2 + lambda |W|^2 (normalised units, bias row not penalised). bias = true adds a
 constant per output. Errors name the argument and the sizes; NaN/Inf data are refused.
 Cost: an N x (m + bias) design matrix (N x N for "all" and for the OLS candidates).]] },
-  { name = "wagner.rbf.centre_sweep", sig = "rows = wagner.rbf.centre_sweep(X, Y, {counts = {...}, method =, Xval =, Yval =, sigma_scales =, keep =, progress =, sigma =, sigma_scale =, lambda =, rcond =, bias =, normalize =, seed =, kmeans_maxit =})",
+  { name = "wagner.rbf.centre_sweep", sig = "rows = wagner.rbf.centre_sweep(X, Y, {counts = {...}, method =, Xval =, Yval =, sigma_scales =, keep =, progress =, sigma =, sigma_scale =, lambda =, rcond =, bias =, normalize =, seed =, max_iter =})",
     summary = "Trains one generalized network per centre count (and spread factor) and reports the error against the centre count: rows {centres =, train_rms =, val_rms =, val_max =, sigma =, sigma_scale =, rank =}.",
     text = [[method: "kmeans" (default), "random" or "ols". counts: centre counts, each 1..N. Xval, Yval:
 held-out data (both or neither) for val_rms (RMS over all samples and outputs, output units)
@@ -52,7 +52,7 @@ wrong in it.]] },
   { name = "RBF:eval_many", sig = "P = net:eval_many(X)",
     summary = "The network at every row of X (n x s matrix or list of rows): an n x l matrix.", text = "" },
   { name = "RBF:info", sig = "t = net:info()",
-    summary = "Facts: s, l, centres (m), samples (N), bias, method, sigma, dmax (normalised units), lambda, rank (of the least-squares matrix), train_rms (output units), kmeans_iters, bytes, weight_norm.",
+    summary = "Facts: s, l, centres (m), samples (N), bias, method, sigma, dmax (normalised units), lambda, rank (of the least-squares matrix), train_rms (output units), iterations (of k-means; the old field kmeans_iters still reads, deprecated), bytes, weight_norm.",
     text = [[train_rms is the RMS training error over all samples and outputs; weight_norm the Frobenius
 norm of the centre weights (bias excluded, normalised units).]] },
   { name = "RBF:train_error", sig = "e = net:train_error(k)",
@@ -145,7 +145,7 @@ in steady flow at that step's inputs.]] },
     text = [[linear = true adds a least-squares ARX part and trains the Gaussians on its residual; rates =
 true says the inputs are (q, q') (the network then reads nq = inputs/2 coordinates as a load
 solver). The network options are those of wagner.rbf.train. Most users call wagner.rom.train.]] },
-  { name = "wagner.rom.narx_from_table", sig = "net = wagner.rom.narx_from_table(network_table, {inputs =, outputs =, m =, n =, ds =, samples =, linear =, rates =})",
+  { name = "wagner.rom.narx_from_table", sig = "net = wagner.rom.narx_from_table(network_table, {inputs =, outputs =, m =, n =, ds =, samples =, linear =, rates =}) (deprecated: wagner.rom.from_table)",
     summary = "Rebuilds a NARX network from its RBF table and delay structure (used by wagner.rom.from_table).", text = "" },
   { name = "wagner.rom.train", sig = "net, report = wagner.rom.train{records =, m =, n =, ds =, validation =, select =, sigma = \"auto\", sigmas =, linear = \"auto\", lambda =, method =, centres =, rates =}",
     summary = "Trains a NARX ROM, choosing the Gaussian spread (and whether to add the linear ARX part) by the error on held-out data.",
@@ -161,7 +161,7 @@ flag. report = {sigma =, linear =, error =, candidates = {{sigma =, linear =, er
     summary = "A training record {u =, y =, ds =, rates =} from a uniformly sampled trajectory (columns by name or number).", text = "" },
   { name = "wagner.rom.read_csv", sig = "rec = wagner.rom.read_csv(path, {u =, y =, ds =, rates =})",
     summary = "A training record from a CSV time series (e.g. the user's CFD output): columns by number or header name, sample spacing ds in semi-chords.", text = "" },
-  { name = "wagner.rom.self_excited", sig = "recs, trs = wagner.rom.self_excited{section =, loads =, sub = {vstar =, alpha0 =, steps =}, sup = {vstar =, alpha0 =, steps =, stop_alpha =}, rates = true}",
+  { name = "wagner.rom.self_excited", sig = "recs, trs = wagner.rom.self_excited{section =, loads =, sub = {p = | vstar =, alpha0 =, steps =}, sup = {p = | vstar =, alpha0 =, steps =, stop_alpha =}, rates = true}",
     summary = "Seed Sec. IV.B's training signal: a decaying response at a subcritical V* from a large perturbation and a growing one at a supercritical V* from a small one (cut at |alpha| > stop_alpha).", text = "" },
   { name = "wagner.rom.forced", sig = "rec = wagner.rom.forced(loads, Q [, {rates = true, Qd =}])",
     summary = "A training record from the load solver driven by a prescribed motion Q (rows at the solver's step).", text = "" },
@@ -176,7 +176,7 @@ flag. report = {sigma =, linear =, error =, candidates = {{sigma =, linear =, er
   { name = "wagner.rom.lco", sig = "r = wagner.rom.lco(tr, vstar [, opts])",
     summary = "Trajectory:lco on a section response: kind, amp_h, amp_alpha, mean_alpha, period_s and freq_ratio = omega/omega_alpha = 2 pi f_s V*.", text = "" },
   { name = "wagner.rom.sweep", sig = "rows, seconds = wagner.rom.sweep{section =, loads =, vstars =, steps =, alpha0 =, x0 =, springs =, t_skip =, tol =, npeaks =}",
-    summary = "LCO amplitude and frequency against V*: one coupled run per V*, rows {vstar, kind, amp_h, amp_alpha, freq_ratio, mean_alpha}.",
+    summary = "LCO amplitude and frequency against V*: one coupled run per V*, rows {p (the speed V*; vstar is its alias), kind, amp_h, amp_alpha, freq_ratio, mean_alpha}.",
     text = [[Every run starts from the same state (x0, or rest at h0, alpha0). t_skip is the fraction of each
 record treated as transient (default: Trajectory:lco's, the first half); tol and npeaks are
 Trajectory:lco's. kind is Trajectory:lco's ("lco", "decayed", "growing", "unsettled"); the
