@@ -414,3 +414,16 @@ wg_status wg_lb_forced(const wg_lb_params *p, const wg_lb_motion *mo, int ncycle
   }
   return WG_OK;
 }
+
+void wg_lb_loop_summary(const wg_lb_out *out, int nsteps, wg_lb_loop *sum) {
+  int imax = 0, imin = 0, stalled = 0;
+  double work = 0.0;
+  for (int i = 0; i <= nsteps; i++) {
+    const wg_lb_out *o = &out[i];
+    if (o->cn > out[imax].cn) imax = i;
+    if (o->cm < out[imin].cm) imin = i;
+    if (o->le_sep) stalled = 1;
+    if (i > 0) work -= 0.5 * (o->cm + out[i - 1].cm) * (o->alpha - out[i - 1].alpha);
+  }
+  sum->imax_cn = imax, sum->imin_cm = imin, sum->stalled = stalled, sum->damping = work;
+}

@@ -212,19 +212,17 @@ static int l_forced(lua_State *L) {
     c[j] = WG_RE(wg_newmat(L, ns + 1, 1, WG_REAL, fn));
     lua_setfield(L, -2, cols[j]);
   }
-  int imax = 0, imin = 0, stalled = 0;
-  double work = 0;
   for (int i = 0; i <= ns; i++) {
     const wg_lb_out *o = &out[i];
     c[0][i] = 2.0 * LB_PI * i / ns;
     c[1][i] = o->alpha, c[2][i] = o->alpha_eff, c[3][i] = o->cn, c[4][i] = o->cc;
     c[5][i] = o->cl, c[6][i] = o->cd, c[7][i] = o->cm, c[8][i] = o->cn_v;
     c[9][i] = o->cn_prime, c[10][i] = o->f2, c[11][i] = o->tau_v;
-    if (o->cn > out[imax].cn) imax = i;
-    if (o->cm < out[imin].cm) imin = i;
-    if (o->le_sep) stalled = 1;
-    if (i > 0) work -= 0.5 * (o->cm + out[i - 1].cm) * (o->alpha - out[i - 1].alpha);
   }
+  wg_lb_loop sum;
+  wg_lb_loop_summary(out, ns, &sum);
+  int imax = sum.imax_cn, imin = sum.imin_cm, stalled = sum.stalled;
+  double work = sum.damping;
 #define F(name, v)        \
   lua_pushnumber(L, v);   \
   lua_setfield(L, -2, name);

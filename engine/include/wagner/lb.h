@@ -147,6 +147,17 @@ typedef struct wg_lb_motion {
 wg_status wg_lb_forced(const wg_lb_params *p, const wg_lb_motion *mo, int ncycles, int nsteps,
                        wg_lb_out *out, wg_err *err);
 
+/* What a forced cycle (out, nsteps + 1 entries from wg_lb_forced) says: the entries of the
+ * largest C_N and the smallest C_M, whether the leading edge separated anywhere, and the
+ * pitch damping -(closed integral of C_M dalpha) by the trapezoidal rule (> 0: the air takes
+ * energy from the motion: the cycle damping of docs/methods/dynamic-stall.md). */
+typedef struct wg_lb_loop {
+  int imax_cn, imin_cm;
+  int stalled;
+  double damping;
+} wg_lb_loop;
+void wg_lb_loop_summary(const wg_lb_out *out, int nsteps, wg_lb_loop *sum);
+
 #ifdef __cplusplus
 }
 #endif
