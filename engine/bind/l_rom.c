@@ -426,8 +426,61 @@ static void couple_progress(void *ud, long step, long nsteps) {
   wg_progress_show(&c->ps, "step %ld of %ld (%.0f%%)", step, nsteps, 100.0 * (double)step / (double)nsteps);
 }
 
-static int push_rows(lua_State *L, wg_traj *tr, int ti, const double *X, const double *F, long done, int nx,
-                     int nf, double ds, wg_status st, wg_err *err, const char *fn);
+/* The run options shared by couple and couple_model (x0, steps, names, progress), checked, with
+ * the output storage and the trajectory pushed (nothing C-owned). */
+typedef struct run_args {
+  double *x0, *X, *F;
+  long steps;
+  wg_traj *tr;
+  int ti, prog;
+  couple_prog cp;
+} run_args;
+
+static void read_run(lua_State *L, run_args *r, int nx, int nf, int ncoord, const char *fn) {
+  lua_getfield(L, 1, "x0");
+  if (lua_isnil(L, -1)) wg_argerr(L, fn, 1, "field 'x0' (initial state) is required");
+  r->x0 = vec_arg(L, lua_gettop(L), nx, "x0", fn);
+  lua_Integer steps = wg_optinteger(L, 1, "steps", -1, fn);
+  if (steps < 1 || steps > 100000000)
+    wg_argerr(L, fn, 1, "field 'steps' must be an integer in 1..1e8, got %I", steps);
+  r->steps = (long)steps;
+  int names = 0;
+  if (lua_getfield(L, 1, "names") == LUA_TTABLE) {
+    names = lua_gettop(L);
+    if ((int)luaL_len(L, names) != nx + nf)
+      wg_argerr(L, fn, 1, "field 'names' must name the %d states and %d loads (%d names), got %d", nx, nf,
+                nx + nf, (int)luaL_len(L, names));
+  }
+  int showprog = wg_optbool(L, 1, "progress", 1, fn);
+  size_t nrow = (size_t)steps + 1;
+  r->X = lua_newuserdatauv(L, sizeof(double) * nrow * (size_t)(nx + nf), 0);
+  r->F = r->X + nrow * (size_t)nx;
+  r->tr = wg_push_trajectory(L, nx + nf, names, ncoord, fn);
+  r->ti = lua_gettop(L);
+  r->prog = showprog && wg_progress_start(&r->cp.ps, fn);
+}
+
+/* After the run: raises a failure; otherwise the rows into the trajectory, which is returned
+ * (status "interrupted" on Ctrl-C, with the rows computed). */
+static int end_run(lua_State *L, run_args *r, wg_status st, long done, int nx, int nf, double ds, wg_err *err,
+                   const char *fn) {
+  if (r->prog) wg_progress_end(&r->cp.ps);
+  if (st != WG_OK && st != WG_EINTR) return wg_raise(L, fn, err);
+  double *row = lua_newuserdatauv(L, sizeof(double) * (size_t)(nx + nf), 0);
+  wg_err e2;
+  for (long k = 0; k < done; k++) {
+    memcpy(row, r->X + (size_t)k * nx, sizeof(double) * nx);
+    memcpy(row + nx, r->F + (size_t)k * nf, sizeof(double) * nf);
+    if (wg_traj_push(r->tr, (double)k * ds, row, &e2) != WG_OK) return wg_raise(L, fn, &e2);
+  }
+  r->tr->status = st;
+  if (st == WG_EINTR) {
+    snprintf(r->tr->reason, sizeof r->tr->reason, "%s", err->msg);
+    wg_interrupt_clear();
+  }
+  lua_pushvalue(L, r->ti);
+  return 1;
+}
 
 /* rom.couple{A =, B =, loads =, x0 =, steps =, names =, progress =} -> Trajectory on s with the
  * states followed by the loads; partial records are kept on Ctrl-C (the trajectory's status
@@ -456,54 +509,14 @@ static int l_couple(lua_State *L) {
     return wg_argerr(L, fn, 1, "the loads read %d coordinates, A has only %d states", nq, nx);
   wg_checkfinite(L, A, 1, fn);
   wg_checkfinite(L, B, 1, fn);
-  lua_getfield(L, 1, "x0");
-  if (lua_isnil(L, -1)) return wg_argerr(L, fn, 1, "field 'x0' (initial state) is required");
-  double *x0 = vec_arg(L, lua_gettop(L), nx, "x0", fn);
-  lua_Integer steps = wg_optinteger(L, 1, "steps", -1, fn);
-  if (steps < 1 || steps > 100000000)
-    return wg_argerr(L, fn, 1, "field 'steps' must be an integer in 1..1e8, got %I", steps);
-  int names = 0;
-  if (lua_getfield(L, 1, "names") == LUA_TTABLE) {
-    names = lua_gettop(L);
-    if ((int)luaL_len(L, names) != nx + nf)
-      return wg_argerr(L, fn, 1, "field 'names' must name the %d states and %d loads (%d names), got %d", nx,
-                       nf, nx + nf, (int)luaL_len(L, names));
-  }
-  int showprog = wg_optbool(L, 1, "progress", 1, fn);
-  size_t nrow = (size_t)steps + 1;
-  double *X = lua_newuserdatauv(L, sizeof(double) * nrow * (size_t)(nx + nf), 0);
-  double *F = X + nrow * (size_t)nx;
-  wg_traj *tr = wg_push_trajectory(L, nx + nf, names, nq, fn);
-  int ti = lua_gettop(L);
-  couple_prog cp;
-  int prog = showprog && wg_progress_start(&cp.ps, fn);
+  run_args r;
+  read_run(L, &r, nx, nf, nq, fn);
   long done = 0;
   wg_err err;
   wg_err_clear(&err);
-  wg_status st = wg_couple_run(A, B, &p->iface, x0, (long)steps, X, F, &done,
-                               prog ? couple_progress : NULL, &cp, &err);
-  if (prog) wg_progress_end(&cp.ps);
-  if (st != WG_OK && st != WG_EINTR) return wg_raise(L, fn, &err);
-  return push_rows(L, tr, ti, X, F, done, nx, nf, p->iface.ds, st, &err, fn);
-}
-
-/* the rows of a coupled run into the trajectory at ti (pushed again as the result) */
-static int push_rows(lua_State *L, wg_traj *tr, int ti, const double *X, const double *F, long done, int nx,
-                     int nf, double ds, wg_status st, wg_err *err, const char *fn) {
-  double *row = lua_newuserdatauv(L, sizeof(double) * (size_t)(nx + nf), 0);
-  wg_err e2;
-  for (long k = 0; k < done; k++) {
-    memcpy(row, X + (size_t)k * nx, sizeof(double) * nx);
-    memcpy(row + nx, F + (size_t)k * nf, sizeof(double) * nf);
-    if (wg_traj_push(tr, (double)k * ds, row, &e2) != WG_OK) return wg_raise(L, fn, &e2);
-  }
-  tr->status = st;
-  if (st == WG_EINTR) {
-    snprintf(tr->reason, sizeof tr->reason, "%s", err->msg);
-    wg_interrupt_clear();
-  }
-  lua_pushvalue(L, ti);
-  return 1;
+  wg_status st = wg_couple_run(A, B, &p->iface, r.x0, r.steps, r.X, r.F, &done, r.prog ? couple_progress : NULL,
+                               &r.cp, &err);
+  return end_run(L, &r, st, done, nx, nf, p->iface.ds, &err, fn);
 }
 
 /* The arguments of couple_model and coupled_matrices, checked (nothing C-owned yet). */
@@ -598,37 +611,19 @@ static int l_couple_model(lua_State *L) {
   model_args a;
   read_model_args(L, &a, fn);
   int nx = 2 * a.m->n, nf = a.p->iface.nf;
-  lua_getfield(L, 1, "x0");
-  if (lua_isnil(L, -1)) return wg_argerr(L, fn, 1, "field 'x0' (initial state) is required");
-  double *x0 = vec_arg(L, lua_gettop(L), nx, "x0", fn);
-  lua_Integer steps = wg_optinteger(L, 1, "steps", -1, fn);
-  if (steps < 1 || steps > 100000000)
-    return wg_argerr(L, fn, 1, "field 'steps' must be an integer in 1..1e8, got %I", steps);
-  int names = 0;
-  if (lua_getfield(L, 1, "names") == LUA_TTABLE) {
-    names = lua_gettop(L);
-    if ((int)luaL_len(L, names) != nx + nf)
-      return wg_argerr(L, fn, 1, "field 'names' must name the %d states and %d loads (%d names), got %d", nx,
-                       nf, nx + nf, (int)luaL_len(L, names));
-  }
-  int showprog = wg_optbool(L, 1, "progress", 1, fn);
-  size_t nrow = (size_t)steps + 1;
-  double *X = lua_newuserdatauv(L, sizeof(double) * nrow * (size_t)(nx + nf), 0);
-  double *F = X + nrow * (size_t)nx;
-  wg_traj *tr = wg_push_trajectory(L, nx + nf, names, a.m->n, fn);
-  int ti = lua_gettop(L);
+  run_args r;
+  read_run(L, &r, nx, nf, a.m->n, fn);
   wg_err err;
   wg_err_clear(&err);
   wg_coupled *c = wg_coupled_new(a.m, a.ne, a.els, &a.blk, a.V, a.rho, &err);
-  if (c == NULL) return wg_raise(L, fn, &err);
-  couple_prog cp;
-  int prog = showprog && wg_progress_start(&cp.ps, fn);
+  if (c == NULL) {
+    if (r.prog) wg_progress_end(&r.cp.ps);
+    return wg_raise(L, fn, &err);
+  }
   long done = 0;
-  wg_status st = wg_coupled_run(c, x0, (long)steps, X, F, &done, prog ? couple_progress : NULL, &cp, &err);
+  wg_status st = wg_coupled_run(c, r.x0, r.steps, r.X, r.F, &done, r.prog ? couple_progress : NULL, &r.cp, &err);
   wg_coupled_free(c);
-  if (prog) wg_progress_end(&cp.ps);
-  if (st != WG_OK && st != WG_EINTR) return wg_raise(L, fn, &err);
-  return push_rows(L, tr, ti, X, F, done, nx, nf, a.p->iface.ds, st, &err, fn);
+  return end_run(L, &r, st, done, nx, nf, a.p->iface.ds, &err, fn);
 }
 
 /* }====================================================================== */
