@@ -248,6 +248,12 @@ wg_coupled *wg_coupled_new(const wg_model *m, int ne, const wg_nl *const *e, con
   }
   if (alloc_work(c, err) != WG_OK) goto fail;
   c->Ause = c->A, c->Buse = c->Bc;
+  if (nq == n) { /* an identity motion map (a nondimensional section): the loads read x itself */
+    int id = 1;
+    for (int j = 0; j < n; j++)
+      for (int i = 0; i < n; i++) id = id && WG_AT(c->T, i, j) == (i == j ? 1.0 : 0.0);
+    if (id) wg_mat_free(c->T), c->T = NULL;
+  }
   wg_mat_free(R), wg_mat_free(X), wg_mat_free(Id), wg_mat_free(Ps);
   return c;
 fail:
