@@ -1,9 +1,10 @@
---- wagner.rom: recursive RBF-network aerodynamic reduced-order models (seed 002, Zhang et al.).
--- The workflow of the seed's Fig. 3: a full-order load solver (wagner.rom.wagner_loads, the
+--- wagner.rom: recursive RBF-network aerodynamic reduced-order models (Zhang, Wang, Ye & Quan
+-- 2012). The workflow of their Fig. 3: a full-order load solver (wagner.rom.wagner_loads, the
 -- Leishman-Beddoes model wagner.rom.lb_loads, or the user's own CFD records read from CSV)
 -- produces training records; rom.train fits a recursive network (NARX) to them; the network
--- is a load solver itself and is coupled with the structure by the hybrid multistep scheme
--- (core: wagner.rom.couple); rom.sweep gives the LCO amplitude and frequency against V*.
+-- is a load solver itself, an aerodynamics block that any Model couples to by the hybrid
+-- multistep scheme (rom.simulate; core: wagner/couple.h); rom.sweep gives the LCO amplitude
+-- and frequency against V*.
 -- Everything runs on the aerodynamic time s = V t / b at a fixed step ds (wagner/rom.h).
 local core = require "wagner.core"
 local files = require "wagner.files"

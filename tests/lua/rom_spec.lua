@@ -272,3 +272,25 @@ describe("a modal model coupled to a discrete-time aerodynamics block (wagner.ro
       elements = { wg.nl.stall { a = { 0, 1 }, d = { 1, 1 }, w = { 1, 1 }, c3 = 1 } } } end, "aerodynamic")
   end)
 end)
+
+describe("freeplay with a ROM block (wagner.rom.simulate)", function()
+  -- Two limits of a freeplay pitch spring that have independent equivalents: a gap wider than
+  -- any motion is no element at all, and a zero gap of stiffness K is the linear spring K
+  -- (a poly element k1 = K). The element path must give both.
+  local sec = rom.section { mu = 100, a = -0.5, x_alpha = 0.25, r_alpha = 0.5, omega_ratio = 0.2 }
+  local function run(els)
+    return sec:simulate { vstar = 5, loads = rom.wagner_loads { a = -0.5, ds = 0.5 }, steps = 2000,
+      alpha0 = 0.02, elements = els, progress = false }:states()
+  end
+  it("a gap wider than the motion is no spring; a zero gap is a linear spring", function()
+    local none = run {}
+    local wide = run { wg.nl.freeplay { dof = "alpha", delta = 1, K = 1, relative = true } }
+    assert.equal(0, (wide - none):abs():max())
+    local zero = run { wg.nl.freeplay { dof = "alpha", delta = 0, K = 0.5, relative = true } }
+    local lin = run { wg.nl.poly { dof = "alpha", k = { 0.5 }, relative = true } }
+    local d = (zero - lin):abs():max()
+    assert.is_true(d <= 1e-12, "freeplay with no gap against the linear spring: " .. d)
+    -- and the spring acts: half the pitch stiffness again changes the response
+    assert.is_true((lin - none):abs():max() > 1e-3)
+  end)
+end)
