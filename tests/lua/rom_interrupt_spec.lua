@@ -12,6 +12,16 @@ describe("wagner.rom.sweep under SIGINT", function()
     f:write(string.format([[
 local wg = require "wagner"
 local sec = wg.rom.section { mu = 100, a = -0.5, x_alpha = 0.25, r_alpha = 0.5, omega_ratio = 0.2 }
+-- the same section whose second run sends SIGINT to this process as it starts: the signal lands
+-- inside that run's C coupling (polled every 256 steps) after the first point has finished, at
+-- the same place whatever the machine's speed
+local real = sec.simulate
+local runs = 0
+sec.simulate = function(self, o)
+  runs = runs + 1
+  if runs == 2 then io.popen("kill -INT $PPID"):close() end -- (system() would ignore the signal)
+  return real(self, o)
+end
 local L = wg.rom.wagner_loads { a = -0.5, ds = 0.01 }
 local v = {}
 for i = 1, 400 do v[i] = 4 + 0.001 * i end
@@ -23,9 +33,7 @@ io.write(tostring(ok), "\n", tostring(err), "\n", #(wg.rom.interrupted() or {}),
     local sh = string.format([[
 %s %s > %s 2>&1 &
 pid=$!
-sleep 3
-kill -INT $pid
-( sleep 60; kill -9 $pid ) > /dev/null 2>&1 &
+( sleep 120; kill -9 $pid ) > /dev/null 2>&1 &
 watchdog=$!
 wait $pid
 status=$?
@@ -42,8 +50,9 @@ exit $status
     local okline, errline, nrows = r:match("^(%S+)\n(.-)\n(%d+)\n")
     assert.equal("false", okline, r)
     assert.truthy(errline:find("wagner.rom.sweep: interrupted at V* =", 1, true), r)
-    -- points finished before the signal (each takes a fraction of a second) are kept
-    assert.is_true(tonumber(nrows) >= 1, r)
+    -- the point finished before the signal is kept
+    assert.equal(1, tonumber(nrows), r)
+    assert.truthy(errline:find("(point 2 of 400)", 1, true), r)
     assert.truthy(errline:find("the " .. nrows .. " finished rows are in wagner.rom.interrupted()", 1, true), r)
   end)
 end)
