@@ -211,6 +211,43 @@ static int fl_isa(lua_State *L) {
   return 1;
 }
 
+/* core.flutter.det(model, {V =, omega =, rho =, mach =, max_iter =, tol =}) -> {V, p, omega,
+ * f, k, q, rho, mach, iterations, residual} (wg_flutter_det) */
+static int fl_det(lua_State *L) {
+  const char *fn = "wagner.flutter.det";
+  wg_model *m = wg_checkmodel(L, 1, fn);
+  static const char *const allowed[] = {"V", "omega", "rho", "mach", "max_iter", "tol", NULL};
+  if (!lua_istable(L, 2)) return wg_argerr(L, fn, 2, "options table {V =, omega =, ...} expected, got %s", luaL_typename(L, 2));
+  wg_checkoptions(L, 2, fn, allowed);
+  double V = wg_optnumber(L, 2, "V", NAN, fn), omega = wg_optnumber(L, 2, "omega", NAN, fn);
+  if (isnan(V) || isnan(omega))
+    return wg_error(L, fn, "give the guess: options 'V' (m/s) and 'omega' (rad/s), e.g. from a p-k sweep's crossing");
+  double rho = wg_optnumber(L, 2, "rho", wg_model_rho(m), fn);
+  double mach = wg_optnumber(L, 2, "mach", 0.0, fn);
+  wg_flutter_det_opts o;
+  wg_flutter_det_opts_default(&o);
+  lua_Integer mi = wg_optinteger(L, 2, "max_iter", o.max_iter, fn);
+  if (mi < 1 || mi > 100000) return wg_error(L, fn, "option 'max_iter' must be in [1, 100000], got %lld", (long long)mi);
+  o.max_iter = (int)mi;
+  o.tol = wg_optnumber(L, 2, "tol", o.tol, fn);
+  wg_flutter_det_result r;
+  wg_err err;
+  if (wg_flutter_det(m, rho, mach, V, omega, &o, &r, &err) != WG_OK) return wg_raise(L, fn, &err);
+  lua_createtable(L, 0, 11);
+  setnum(L, "V", r.V);
+  setnum(L, "p", r.V);
+  setnum(L, "omega", r.omega);
+  setnum(L, "f", r.omega / (2.0 * acos(-1.0)));
+  setnum(L, "k", r.k);
+  setnum(L, "q", r.q);
+  setnum(L, "rho", rho);
+  setnum(L, "mach", mach);
+  setnum(L, "residual", r.residual);
+  lua_pushinteger(L, r.iterations);
+  lua_setfield(L, -2, "iterations");
+  return 1;
+}
+
 void wg_open_flutter(lua_State *L, int core) {
   core = lua_absindex(L, core);
   luaL_newmetatable(L, RESULT_BOX_MT);
@@ -222,6 +259,8 @@ void wg_open_flutter(lua_State *L, int core) {
   lua_newtable(L);
   lua_pushcfunction(L, fl_solve);
   lua_setfield(L, -2, "solve");
+  lua_pushcfunction(L, fl_det);
+  lua_setfield(L, -2, "det");
   lua_setfield(L, core, "flutter");
   lua_newtable(L);
   lua_pushcfunction(L, fl_isa);

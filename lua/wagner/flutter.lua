@@ -468,6 +468,10 @@ function flutter.k(model, opts)
   return r
 end
 
+--- flutter.det(model, {V =, omega =, rho =, mach =, max_iter =, tol =}) -> the flutter point
+-- where det(K (1 + i g) + i omega B - omega^2 M - q Q(ik)) = 0, by Newton from the guess.
+flutter.det = core.flutter.det
+
 local nastran
 --- flutter.nastran(model, deck): runs the analysis a Nastran-like deck describes.
 function flutter.nastran(model, deck)

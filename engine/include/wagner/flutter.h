@@ -101,6 +101,31 @@ wg_status wg_flutter_solve(const wg_model *m, wg_flutter_method method,
 
 void wg_flutter_result_free(wg_flutter_result *r);
 
+/* ---- the flutter determinant (det.c) ----
+ * A neutral-stability point of a frequency-domain model: Newton's method on the complex
+ * equation det D(V, omega) = 0 with
+ *   D = K (1 + i g) + i omega B - omega^2 M - (rho V^2 / 2) Q(i omega bref / V; Mach)
+ * (two real unknowns V > 0, omega > 0) from a guess; g is the model's structural damping. This
+ * is the exact p-method of a model known only in the frequency domain (tabulated Q(ik), exact
+ * Theodorsen): no rational approximation and no k-iteration. The determinant is evaluated as
+ * det(M^-1 D / omega0^2) (LAPACK) so its size does not depend on the model's units. */
+typedef struct wg_flutter_det_opts {
+  int max_iter; /* Newton iterations (default 50) */
+  double tol;   /* on the relative change of V and omega (default 1e-12; at least 1e-15) */
+} wg_flutter_det_opts;
+
+typedef struct wg_flutter_det_result {
+  double V, omega, k, q; /* the flutter point: speed, frequency (rad/s), reduced frequency, q */
+  int iterations;
+  double residual;       /* |det(M^-1 D / omega0^2)| at the point */
+} wg_flutter_det_result;
+
+void wg_flutter_det_opts_default(wg_flutter_det_opts *o);
+/* WG_EARG for a model without Q or a guess/option out of range; WG_ENOCONV (err names V, omega
+ * and the residual) when Newton fails; WG_EINTR when interrupted. */
+wg_status wg_flutter_det(const wg_model *m, double rho, double mach, double V0, double omega0,
+                         const wg_flutter_det_opts *opts, wg_flutter_det_result *r, wg_err *err);
+
 /* The International Standard Atmosphere (ICAO Doc 7488 / ISO 2533, the U.S. Standard
  * Atmosphere 1976 below 86 km) at geopotential altitude h (m), -2000 <= h <= 84852:
  * temperature (K), pressure (Pa), density (kg/m^3), speed of sound (m/s). WG_ERANGE outside. */

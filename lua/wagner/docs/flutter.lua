@@ -36,6 +36,14 @@ return {
 list (followed in the list's order), giving per root V = omega bref / k, omega and the damping g
 needed for neutral oscillation. Flutter is where g crosses the model's structural damping. B is
 not used.]] },
+  { name = "wagner.flutter.det", sig = "pt = wagner.flutter.det(model, {V =, omega =, rho =, mach =, max_iter =, tol =})",
+    summary = "The exact flutter point of a frequency-domain model: Newton on det(K (1 + i g) + i omega B - omega^2 M - q Q(ik)) = 0 from a guess (V, omega).",
+    text = [[For models known only in the frequency domain (tabulated Q(ik), exact Theodorsen), this is the
+p-method without a rational approximation or a k-iteration: the two real equations Re det = 0,
+Im det = 0 fix V and omega. The guess usually comes from a p-k or k sweep's crossing. rho
+defaults to the model's, mach to 0, max_iter to 50, tol (relative change of V and omega) to
+1e-12. Returns {V, p (= V), omega (rad/s), f (Hz), k, q, rho, mach, iterations, residual};
+raises, naming V and omega, when Newton finds no point near the guess.]] },
   { name = "wagner.flutter.nastran", sig = "r = wagner.flutter.nastran(model, deck)",
     summary = "Runs the analysis of a Nastran-like deck: FLUTTER, FLFACT, AERO and MKAERO1 as Lua tables.",
     text = [[deck = { AERO = {RHOREF =, REFC =}, FLUTTER = {METHOD = "PK"|"PKNL"|"K", DENS = id,
