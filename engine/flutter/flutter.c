@@ -493,6 +493,12 @@ static wg_status advance(tracker *T, int mode, follow *Fw, double tb, const doub
       if (st == WG_ELAPACK || st == WG_ENOMEM || st == WG_EUNSUPPORTED || st == WG_EDIM ||
           st == WG_EARG)
         return st;
+      if (st == WG_ERANGE) { /* the model cannot give Q at the k the root needs: say so */
+        char buf[160];
+        where(T, tt, buf, sizeof buf);
+        return wg_err_set(err, WG_ERANGE, "%s cannot follow mode %d at %s: %s",
+                          method_name(T->method), mode + 1, buf, err ? err->msg : "");
+      }
       if (++refine > T->o->max_refine) {
         char buf[160];
         where(T, tt, buf, sizeof buf);
@@ -742,8 +748,11 @@ wg_status wg_flutter_solve(const wg_model *m, wg_flutter_method method,
       if (st != WG_OK) {
         char buf[160];
         where(&T, 0.0, buf, sizeof buf);
-        st = wg_err_set(err, st, "p-k did not converge at %s, mode %d, after %d iterations", buf,
-                        j + 1, o.max_iter);
+        if (st == WG_ERANGE) /* the cause is the table, not the iteration */
+          st = wg_err_set(err, st, "p-k cannot start mode %d at %s: %s", j + 1, buf, err ? err->msg : "");
+        else
+          st = wg_err_set(err, st, "p-k did not converge at %s, mode %d, after %d iterations", buf,
+                          j + 1, o.max_iter);
         wg_mat_free(Aj), wg_mat_free(wj_), wg_mat_free(VRj);
         goto fail;
       }

@@ -144,4 +144,28 @@ describe("FlutterResult", function()
     local g = r2.modes[1].g(2)
     assert.is_true(g ~= g)
   end)
+
+  it("names the table's range, not the iteration, when a root needs a k the table lacks", function()
+    -- the Goland wing's Q(ik) tabulated only up to k = 2 (from the bundled model's own table):
+    -- at 20 m/s the torsion modes need k = omega b / V of about 3.6
+    local g = wg.data.load("goland/goland")
+    local full = wg.model.from_op4 { file = wg.data.models_dir() .. "/goland/goland.op4", k = g.k, bref = g.bref }
+    local Mm, _, Kk = full:matrices()
+    local ks, Q = {}, {}
+    for _, k in ipairs(g.k) do
+      if k <= 2 then ks[#ks + 1] = k; Q[#Q + 1] = full:Q(k) end
+    end
+    local m = wg.model.modal { M = Mm, K = Kk, k = ks, Q = Q, bref = g.bref }
+    local ok, msg = pcall(wg.flutter.pk, m, { V = wg.linspace(20, 200, 10), rho = 1.225 })
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.flutter.pk: p-k cannot start mode", 1, true), msg)
+    assert.truthy(msg:find("above the last tabulated k = 2", 1, true), msg)
+    assert.is_nil(msg:find("did not converge", 1, true))
+    -- from a speed the table covers for the three lowest modes (mode 3 needs k = 2.23 at
+    -- 100 m/s, 1.86 at 120; mode 4 more), the same
+    -- model flutters where the full table says
+    local r = wg.flutter.pk(m, { V = wg.linspace(120, 160, 9), rho = 1.225, nmodes = 3 })
+    local rf = wg.flutter.pk(full, { V = wg.linspace(120, 160, 9), rho = 1.225, nmodes = 3 })
+    assert.is_true(math.abs(r.flutter[1].V / rf.flutter[1].V - 1) < 1e-3, r.flutter[1].V)
+  end)
 end)
