@@ -183,12 +183,12 @@ static int l_op4_write_raw(lua_State *L) {
 /* {====================================================================== OUTPUT4 in Lua */
 
 /* Reads an op4 file; pushes (1) name -> Matrix and (2) the list of headers. */
-static void push_op4(lua_State *L, const char *path, const char *fn) {
+static void push_op4(lua_State *L, const char *path, size_t max_numel, const char *fn) {
   wg_box *h = wg_pushbox(L, free_op4);
   int hidx = lua_gettop(L);
   wg_err err;
   wg_err_clear(&err);
-  wg_op4 *f = wg_op4_read(path, &err);
+  wg_op4 *f = wg_op4_read_max(path, max_numel, &err);
   if (f == NULL) wg_raise(L, fn, &err);
   h->p = f;
   lua_createtable(L, 0, f->count); /* name -> matrix */
@@ -230,11 +230,22 @@ static void push_op4(lua_State *L, const char *path, const char *fn) {
   lua_remove(L, hidx);
 }
 
+/* wagner.io.op4.read(path) with the limit wagner.io.op4.max_elements (the module table's field,
+ * read at each call; default WG_OP4_MAXNUMEL) */
 static int l_op4_read(lua_State *L) {
   const char *fn = "wagner.io.op4.read";
   wg_checknargs(L, 1, fn);
   const char *path = luaL_checkstring(L, 1);
-  push_op4(L, path, fn);
+  lua_Integer max = WG_OP4_MAXNUMEL;
+  if (lua_getfield(L, lua_upvalueindex(1), "max_elements") != LUA_TNIL) {
+    int isint = 0;
+    max = lua_tointegerx(L, -1, &isint); /* 2^24 (a float with an integer value) is fine */
+    if (!isint || max < 1)
+      return wg_error(L, fn, "wagner.io.op4.max_elements must be an integer >= 1, got %s",
+                      luaL_tolstring(L, -1, NULL));
+  }
+  lua_pop(L, 1);
+  push_op4(L, path, (size_t)max, fn);
   return 2;
 }
 
@@ -342,8 +353,12 @@ void wg_open_modal(lua_State *L, int core) {
   lua_pop(L, 1);
 
   lua_newtable(L); /* core.io; op4.write and the model constructors come from modal_io.lua */
-  static const luaL_Reg op4_fns[] = {{"read", l_op4_read}, {NULL, NULL}};
-  luaL_newlib(L, op4_fns);
+  lua_newtable(L); /* core.io.op4: read sees its own table (for max_elements) as upvalue */
+  lua_pushvalue(L, -1);
+  lua_pushcclosure(L, l_op4_read, 1);
+  lua_setfield(L, -2, "read");
+  lua_pushinteger(L, (lua_Integer)WG_OP4_MAXNUMEL);
+  lua_setfield(L, -2, "max_elements");
   lua_setfield(L, -2, "op4");
   static const luaL_Reg csv_fns[] = {{"read", l_csv_read}, {"write", l_csv_write}, {NULL, NULL}};
   luaL_newlib(L, csv_fns);

@@ -20,6 +20,7 @@ typedef struct rd {
   size_t len; /* without the newline and trailing blanks */
   long lineno;
   int pushed; /* the current line was given back */
+  size_t max_numel; /* the per-matrix limit */
 } rd;
 
 /* Next non-blank line (1) or end of file (0); -1 on a read error. */
@@ -493,9 +494,9 @@ static wg_status read_header(rd *r, wg_op4_entry *e, char *fmt, size_t fmtlen, w
   e->bigmat = nrow < 0;
   e->nrow = (int)(nrow < 0 ? -nrow : nrow);
   e->ncol = (int)ncol;
-  if ((size_t)e->nrow * (size_t)e->ncol > WG_OP4_MAXNUMEL)
-    return rd_err(r, err, "matrix %s is %dx%d, larger than the reader's limit of %zu elements",
-                  e->name, e->nrow, e->ncol, WG_OP4_MAXNUMEL);
+  if ((size_t)e->nrow * (size_t)e->ncol > r->max_numel)
+    return rd_err(r, err, "matrix %s is %dx%d, larger than the reader's limit of %zu elements "
+                  "(wagner.io.op4.max_elements)", e->name, e->nrow, e->ncol, r->max_numel);
   return WG_OK;
 }
 
@@ -509,7 +510,9 @@ static int looks_binary(FILE *f) {
   return le == 24 || be == 24;
 }
 
-wg_op4 *wg_op4_read(const char *path, wg_err *err) {
+wg_op4 *wg_op4_read(const char *path, wg_err *err) { return wg_op4_read_max(path, 0, err); }
+
+wg_op4 *wg_op4_read_max(const char *path, size_t max_numel, wg_err *err) {
   FILE *f = fopen(path, "rb");
   if (f == NULL) {
     wg_err_set(err, WG_EARG, "cannot open '%s' (%s)", path, strerror(errno));
@@ -523,7 +526,7 @@ wg_op4 *wg_op4_read(const char *path, wg_err *err) {
                path);
     return NULL;
   }
-  rd r = {f, path, NULL, 0, 0, 0, 0};
+  rd r = {f, path, NULL, 0, 0, 0, 0, max_numel > 0 ? max_numel : WG_OP4_MAXNUMEL};
   wg_op4 *out = calloc(1, sizeof *out);
   double *vals = NULL;
   size_t vcap = 0;

@@ -206,6 +206,37 @@ describe("wagner.io.op4", function()
     rmdir(d)
   end)
 
+  it("refuses a header that claims more elements than the limit, which can be raised", function()
+    -- 100 bytes that declare an 11585 x 11585 complex matrix (2.1 GB): refused before anything
+    -- is allocated; a limit raised past it reads the (almost empty) matrix
+    local p = os.tmpname()
+    local f = assert(io.open(p, "w"))
+    f:write("   11585   11585       1       4ZCD     1P,3D23.16\n   11586       1       1\n 1.0000000000000000D+00\n")
+    f:close()
+    assert.equal(2 ^ 24, wg.io.op4.max_elements)
+    local ok, msg = pcall(wg.io.op4.read, p)
+    assert.is_false(ok)
+    assert.truthy(msg:find("matrix ZCD is 11585x11585, larger than the reader's limit of 16777216 elements "
+                           .. "(wagner.io.op4.max_elements)", 1, true), msg)
+    -- a small matrix passes under a small limit, a larger one is refused by it
+    local q = os.tmpname()
+    wg.io.op4.write(q, { { "A", wg.mat.eye(3) } })
+    wg.io.op4.max_elements = 9
+    local ok2 = pcall(wg.io.op4.read, q)
+    wg.io.op4.max_elements = 8
+    local ok3, msg3 = pcall(wg.io.op4.read, q)
+    wg.io.op4.max_elements = 0
+    local ok4, msg4 = pcall(wg.io.op4.read, q)
+    wg.io.op4.max_elements = 2 ^ 24
+    os.remove(p)
+    os.remove(q)
+    assert.is_true(ok2)
+    assert.is_false(ok3)
+    assert.truthy(msg3:find("is 3x3, larger than the reader's limit of 8 elements", 1, true), msg3)
+    assert.is_false(ok4)
+    assert.truthy(msg4:find("wagner.io.op4.max_elements must be an integer >= 1, got 0", 1, true), msg4)
+  end)
+
   it("reports the file and the line of a malformed file", function()
     local d = tmpdir()
     local f = io.open(d .. "/t.op4", "w")

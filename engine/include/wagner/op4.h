@@ -50,12 +50,16 @@ typedef struct wg_op4 {
   wg_op4_entry *e;
 } wg_op4;
 
-/* Largest element count the reader accepts for one matrix (a guard against corrupt headers). */
-#define WG_OP4_MAXNUMEL ((size_t)1 << 27)
+/* The default largest element count of one matrix (2^24: a 4096 x 4096 complex matrix, 256
+ * MiB), a guard against headers that claim more than any model needs: the reader allocates a
+ * matrix as its header declares, before its columns are read. wg_op4_read_max takes another. */
+#define WG_OP4_MAXNUMEL ((size_t)1 << 24)
 
 /* Reads every matrix of the file; NULL on failure, with err giving "path:line: what was
  * expected". */
 wg_op4 *wg_op4_read(const char *path, wg_err *err);
+/* The same with a limit of max_numel elements per matrix (0: WG_OP4_MAXNUMEL). */
+wg_op4 *wg_op4_read_max(const char *path, size_t max_numel, wg_err *err);
 void wg_op4_free(wg_op4 *f);
 
 typedef enum wg_op4_storage {

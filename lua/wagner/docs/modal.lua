@@ -67,7 +67,9 @@ frequency k[j]. An error for a model that is not modal.]] },
   { name = "wagner.io.op4.read",
     sig = "mats, headers = wagner.io.op4.read(path)",
     summary = "Every matrix of a Nastran OUTPUT4 ASCII file, as a table name -> wagner.Matrix.",
-    text = [[Reads real and complex, single and double precision (types 1-4), dense columns and
+    text = [[A matrix whose header declares more than wagner.io.op4.max_elements elements (default 2^24,
+a 4096 x 4096 complex matrix) is refused before anything is allocated; raise the field to read
+a larger one. Reads real and complex, single and double precision (types 1-4), dense columns and
 sparse strings (IS = IROW + 65536 (L + 1) headers, or BIGMAT files with negative NROW and
 L + 1, IROW headers). Numbers are read by the field width of the header's format (e.g. 3E23.16,
 5E16.9), so fields that run together are split correctly; E and D exponents and Fortran's
