@@ -524,8 +524,10 @@ static double *read_segment_starts(lua_State *L, int idx, int sysidx, wg_system 
 }
 
 /* wagner.cont.lco(sys, start, opts): start = a Hopf table, or {x0 =, T = [, segments =]} */
-static int l_lco(lua_State *L) {
-  const char *fn = "wagner.cont.lco";
+/* The arguments of lco and lco_steps: the start into st, the options into o (what they read
+ * stays pushed above index 3). */
+static void read_lco_args(lua_State *L, lco_start *stp, wg_cont_opts *op, int *want_progress,
+                          const char *fn) {
   wg_system *s = wg_checksystem(L, 1, fn);
   luaL_checktype(L, 2, LUA_TTABLE);
   if (!lua_isnoneornil(L, 3)) luaL_checktype(L, 3, LUA_TTABLE);
@@ -542,7 +544,7 @@ static int l_lco(lua_State *L) {
     st.h = check_hopf_table(L, 2, s, &ip, fn);
     lua_getfield(L, 2, "segments");
     if (!lua_isnil(L, -1))
-      return wg_error(L, fn, "start.segments (the segment starts) needs an orbit start {x0 =, T =, segments =}, not a Hopf point");
+      (void)wg_error(L, fn, "start.segments (the segment starts) needs an orbit start {x0 =, T =, segments =}, not a Hopf point");
     lua_pop(L, 1);
   } else {
     segs = read_segment_starts(L, 2, 1, s, &nseg, fn);
@@ -560,13 +562,13 @@ static int l_lco(lua_State *L) {
     if (segs && has_x0)
       for (int i = 0; i < s->nx; i++)
         if (fabs(st.x0[i] - segs[i]) > 1e-12 * fmax(1.0, fabs(segs[i])))
-          return wg_error(L, fn, "start.x0[%d] = %.17g differs from the first segment start "
+          (void)wg_error(L, fn, "start.x0[%d] = %.17g differs from the first segment start "
                                  "start.segments[1][%d] = %.17g (x0 is the first segment start: "
                                  "give it once, or the same state)", i + 1, st.x0[i], i + 1, segs[i]);
   }
   wg_cont_opts o;
   read_cont_opts(L, 3, 1, s, &o, ip, fn);
-  if (o.ip < 0) return wg_error(L, fn, "option 'param' (the continuation parameter) is required");
+  if (o.ip < 0) (void)wg_error(L, fn, "option 'param' (the continuation parameter) is required");
   if (segs) {
     int given = 0;
     if (!lua_isnoneornil(L, 3)) {
@@ -575,19 +577,132 @@ static int l_lco(lua_State *L) {
     }
     if (!given) o.segments = nseg; /* the segments are the rows of start.segments */
     else if (o.segments != nseg)
-      return wg_error(L, fn, "start.segments has %d segment starts (rows) but option segments = %d: "
+      (void)wg_error(L, fn, "start.segments has %d segment starts (rows) but option segments = %d: "
                              "give one start per segment (or leave out option segments)", nseg, o.segments);
     o.segment_starts = segs;
     o.nsegment_starts = nseg;
   }
   st.eps = wg_optnumber(L, 3, "eps", 0.0, fn);
-  int want_progress = wg_optbool(L, 3, "progress", 1, fn);
+  *want_progress = wg_optbool(L, 3, "progress", 1, fn);
+  *stp = st;
+  *op = o;
+}
+
+static int l_lco(lua_State *L) {
+  const char *fn = "wagner.cont.lco";
+  lco_start st;
+  wg_cont_opts o;
+  int want_progress;
+  read_lco_args(L, &st, &o, &want_progress, fn);
   newbranch(L);
   int bidx = lua_gettop(L);
   run_cont(L, 1, bidx, &o, want_progress, do_lco, &st, fn);
   lua_pushvalue(L, bidx);
   return 1;
 }
+
+/* {====================================================================== stepping */
+
+/* wagner.cont.lco_steps(sys, start, opts) -> a ContSteps object (wg_cont_run): each call
+ * steps once and returns the 0-based range [first, last) of the rows it added, or nothing at
+ * the end. User values: the system, the Branch (which owns the rows from the start on). */
+#define STEPS_MT "wagner.ContSteps"
+enum { SUV_SYS = 1, SUV_BRANCH, SUV_COUNT = SUV_BRANCH };
+
+typedef struct l_Steps {
+  wg_cont_run *run;
+  int nuz;
+  double uz[]; /* the UZ values, read by the run at every step */
+} l_Steps;
+
+static int steps_gc(lua_State *L) {
+  l_Steps *t = (l_Steps *)luaL_checkudata(L, 1, STEPS_MT);
+  wg_cont_run_free(t->run); /* the branch belongs to the Branch userdata */
+  t->run = NULL;
+  return 0;
+}
+
+static int l_lco_steps(lua_State *L) {
+  const char *fn = "wagner.cont.steps";
+  lco_start st;
+  wg_cont_opts o;
+  int want_progress;
+  read_lco_args(L, &st, &o, &want_progress, fn);
+  (void)want_progress;
+  wg_system *s = wg_checksystem(L, 1, fn);
+  l_Steps *t = (l_Steps *)lua_newuserdatauv(L, sizeof *t + (size_t)o.nuz * sizeof(double),
+                                            SUV_COUNT);
+  int tidx = lua_gettop(L);
+  t->run = NULL;
+  t->nuz = o.nuz;
+  for (int j = 0; j < o.nuz; j++) t->uz[j] = o.uz[j];
+  o.uz = t->uz;
+  luaL_setmetatable(L, STEPS_MT);
+  lua_pushvalue(L, 1);
+  lua_setiuservalue(L, tidx, SUV_SYS);
+  l_Branch *lb = newbranch(L);
+  int bidx = lua_gettop(L);
+  lua_pushvalue(L, bidx);
+  lua_setiuservalue(L, tidx, SUV_BRANCH);
+  o.progress = NULL;
+  wg_err err;
+  wg_err_clear(&err);
+  wg_sysbind(L, 1, fn);
+  wg_status rc = wg_cont_lco_begin(s, st.h ? NULL : st.x0, st.T0, st.h, st.eps, &o, &t->run,
+                                   &err);
+  rc = wg_sysunbind_status(L, 1, rc, &err, NULL);
+  if (rc != WG_OK) return wg_raise(L, fn, &err);
+  lb->core = wg_cont_run_branch(t->run);
+  wg_cont_run_disown(t->run);
+  name_branch(L, bidx, 1);
+  lua_pushvalue(L, tidx);
+  return 1;
+}
+
+/* ContSteps:step() -> first, last (1-based rows added by the step) or nothing at the end */
+static int steps_step(lua_State *L) {
+  const char *fn = "wagner.cont.steps";
+  l_Steps *t = (l_Steps *)luaL_checkudata(L, 1, STEPS_MT);
+  if (t->run == NULL || wg_cont_run_done(t->run)) return 0;
+  lua_getiuservalue(L, 1, SUV_BRANCH);
+  l_Branch *lb = (l_Branch *)lua_touserdata(L, -1);
+  if (lb->core != wg_cont_run_branch(t->run))
+    return wg_error(L, fn, "the branch was closed while it was being stepped");
+  lua_getiuservalue(L, 1, SUV_SYS);
+  int sysidx = lua_gettop(L);
+  wg_checksystem(L, sysidx, fn);
+  long n0 = lb->core->n;
+  wg_err err;
+  wg_err_clear(&err);
+  wg_sysbind(L, sysidx, fn);
+  (void)wg_cont_run_step(t->run, &err);
+  /* a failed callback raises its error here (the branch keeps what it has); Ctrl-C inside a
+   * Lua vector field ends the loop with the branch interrupted, as an interrupt in C does */
+  wg_status rs = wg_cont_run_done(t->run) ? lb->core->status : WG_OK;
+  if (wg_sysunbind_status(L, sysidx, rs, &err, NULL) == WG_EINTR && lb->core->status != WG_EINTR) {
+    lb->core->status = WG_EINTR;
+    snprintf(lb->core->reason, sizeof lb->core->reason, "%s", err.msg);
+  }
+  long n1 = lb->core->n;
+  if (n1 == n0 && wg_cont_run_done(t->run)) return 0;
+  lua_pushinteger(L, (lua_Integer)n0 + 1);
+  lua_pushinteger(L, (lua_Integer)n1);
+  return 2;
+}
+
+static int steps_done(lua_State *L) {
+  l_Steps *t = (l_Steps *)luaL_checkudata(L, 1, STEPS_MT);
+  lua_pushboolean(L, t->run == NULL || wg_cont_run_done(t->run));
+  return 1;
+}
+
+static int steps_branch(lua_State *L) {
+  luaL_checkudata(L, 1, STEPS_MT);
+  lua_getiuservalue(L, 1, SUV_BRANCH);
+  return 1;
+}
+
+/* }====================================================================== */
 
 /* wagner.cont.switch(sys, branch, point [, opts]) -> Branch: the branch that emanates from a
  * BP or PD point (1-based index, negative from the end) of an LCO branch
@@ -1001,10 +1116,14 @@ static const luaL_Reg branch_methods[] = {
     {"column", branch_column}, {"info", branch_info},     {"names", branch_names},
     {"raw", branch_raw},       {"close", branch_gc},      {NULL, NULL}};
 
+static const luaL_Reg steps_methods[] = {
+    {"step", steps_step}, {"done", steps_done}, {"branch", steps_branch},
+    {"close", steps_gc},  {NULL, NULL}};
+
 static const luaL_Reg cont_funcs[] = {
     {"equilibrium", l_equilibrium}, {"equilibria", l_equilibria}, {"hopf", l_hopf},
     {"lco", l_lco},                 {"inc", l_inc},                 {"branch_from", l_branch_from},
-    {"switch", l_switch},              {"pmap", l_pmap},
+    {"switch", l_switch},              {"pmap", l_pmap},             {"lco_steps", l_lco_steps},
     {"interrupted", cont_interrupted}, {NULL, NULL}};
 
 
@@ -1027,6 +1146,15 @@ void wg_open_cont(lua_State *L, int core) {
   lua_pop(L, 1);
   luaL_newmetatable(L, POINT_MT);
   lua_pushcfunction(L, point_index);
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+  luaL_newmetatable(L, STEPS_MT);
+  lua_pushcfunction(L, steps_gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pushcfunction(L, steps_gc);
+  lua_setfield(L, -2, "__close");
+  lua_newtable(L);
+  luaL_setfuncs(L, steps_methods, 0);
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
   luaL_newmetatable(L, "wagner.HopfBox");

@@ -38,112 +38,139 @@ double wg_cont_next_ds(const wg_cont_par *par, double ds, double kappa) {
   return fmin(fmax(ds * fac, par->dsmin), par->dsmax);
 }
 
-wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_branch *b,
-                          wg_err *err) {
-  void *c = pb->ctx;
-  const char *pn = b->param;
-  double ds = par->fixed_step ? par->ds : fmin(par->ds, par->dsmax);
-  long step = 0;
-  wg_status ret = WG_OK;
-  wg_err e2;
-  wg_err_clear(&e2);
+void wg_cont_iter_init(wg_cont_iter *it, const wg_cont_problem *pb, const wg_cont_par *par,
+                       wg_branch *b) {
+  it->pb = *pb;
+  it->par = *par;
+  it->b = b;
+  it->ds = par->fixed_step ? par->ds : fmin(par->ds, par->dsmax);
+  it->step = 0;
+  it->done = 0;
+  it->ret = WG_OK;
   b->status = WG_OK;
   b->reason[0] = '\0';
+}
+
+/* The end of the branch: the last point labelled EP where the problem asks for it. */
+static int iter_end(wg_cont_iter *it) {
+  wg_branch *b = it->b;
+  if (it->pb.label_last_ep && b->n > 0 && b->label[b->n - 1] == WG_LB_NONE)
+    b->label[b->n - 1] = WG_LB_EP;
+  it->done = 1;
+  return 0;
+}
+
+int wg_cont_iter_step(wg_cont_iter *it, wg_err *err) {
+  if (it->done) return 0;
+  const wg_cont_problem *pb = &it->pb;
+  const wg_cont_par *par = &it->par;
+  wg_branch *b = it->b;
+  void *c = pb->ctx;
+  const char *pn = b->param;
+  long step = it->step;
+  wg_err e2;
+  wg_err_clear(&e2);
+  if (step >= par->max_steps) {
+    snprintf(b->reason, sizeof b->reason, "max_steps = %ld reached at %s = %.10g",
+             par->max_steps, pn, pb->param(c, 0));
+    return iter_end(it);
+  }
+  if (wg_interrupted()) {
+    b->status = WG_EINTR;
+    snprintf(b->reason, sizeof b->reason, "interrupted after %ld steps at %s = %.10g", step,
+             pn, pb->param(c, 0));
+    return iter_end(it);
+  }
+  if (pb->begin) pb->begin(c);
+  /* predictor and corrector, halving the step on failure */
+  double ds = it->ds, kappa = 0;
+  int fatal = 0, nrej = 0;
+  wg_status st;
   for (;;) {
-    if (step >= par->max_steps) {
-      snprintf(b->reason, sizeof b->reason, "max_steps = %ld reached at %s = %.10g",
-               par->max_steps, pn, pb->param(c, 0));
-      break;
-    }
-    if (wg_interrupted()) {
-      b->status = WG_EINTR;
+    wg_err_clear(&e2);
+    fatal = 0;
+    st = pb->correct(c, ds, &kappa, &fatal, &e2);
+    if (st == WG_OK || fatal) break;
+    b->rejected++;
+    nrej++;
+    ds *= 0.5;
+    if (ds < par->dsmin) break;
+    if (pb->reject) pb->reject(c);
+  }
+  it->ds = ds;
+  if (st != WG_OK) {
+    if (pb->reject) pb->reject(c);
+    b->status = fatal ? st : WG_ENOCONV;
+    if (st == WG_EINTR)
       snprintf(b->reason, sizeof b->reason, "interrupted after %ld steps at %s = %.10g", step,
                pn, pb->param(c, 0));
-      break;
-    }
-    if (pb->begin) pb->begin(c);
-    /* predictor and corrector, halving the step on failure */
-    double kappa = 0;
-    int fatal = 0, nrej = 0;
-    wg_status st;
-    for (;;) {
-      wg_err_clear(&e2);
-      fatal = 0;
-      st = pb->correct(c, ds, &kappa, &fatal, &e2);
-      if (st == WG_OK || fatal) break;
-      b->rejected++;
-      nrej++;
-      ds *= 0.5;
-      if (ds < par->dsmin) break;
-      if (pb->reject) pb->reject(c);
-    }
-    if (st != WG_OK) {
-      if (pb->reject) pb->reject(c);
-      b->status = fatal ? st : WG_ENOCONV;
-      if (st == WG_EINTR)
-        snprintf(b->reason, sizeof b->reason, "interrupted after %ld steps at %s = %.10g", step,
-                 pn, pb->param(c, 0));
-      else if (fatal)
-        snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
-      else
-        snprintf(b->reason, sizeof b->reason,
-                 "the corrector failed at the minimum step (ds = %.3g < dsmin = %.3g) from "
-                 "%s = %.10g, T = %.10g after %ld steps: %.100s", ds, par->dsmin, pn,
-                 pb->param(c, 0), pb->period(c, 0), step, e2.msg);
-      break;
-    }
-    step++;
-    b->steps++;
-    /* the end of the parameter range: the trial on the bound */
-    double pq = pb->param(c, 1);
-    int ep = 0;
-    if (pq < par->pmin || pq > par->pmax) {
-      double bound = pq < par->pmin ? par->pmin : par->pmax;
-      if ((st = pb->bound(c, bound, &e2)) != WG_OK) {
-        b->status = st;
-        if (st == WG_EINTR)
-          snprintf(b->reason, sizeof b->reason, "interrupted at %s = %.10g", pn,
-                   pb->param(c, 0));
-        else
-          snprintf(b->reason, sizeof b->reason,
-                   "could not compute the end point at %s = %.10g: %.160s", pn, bound, e2.msg);
-        break;
-      }
-      ep = 1;
-    }
-    /* special points between the current point and the trial, then the trial */
-    wg_label lab = WG_LB_NONE;
-    st = pb->events(c, b, &lab, &e2);
-    if (st == WG_OK) st = pb->push(c, b, ep ? WG_LB_EP : lab, &e2);
-    if (st != WG_OK) {
+    else if (fatal)
+      snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
+    else
+      snprintf(b->reason, sizeof b->reason,
+               "the corrector failed at the minimum step (ds = %.3g < dsmin = %.3g) from "
+               "%s = %.10g, T = %.10g after %ld steps: %.100s", ds, par->dsmin, pn,
+               pb->param(c, 0), pb->period(c, 0), step, e2.msg);
+    return iter_end(it);
+  }
+  step = ++it->step;
+  b->steps++;
+  /* the end of the parameter range: the trial on the bound */
+  double pq = pb->param(c, 1);
+  int ep = 0;
+  if (pq < par->pmin || pq > par->pmax) {
+    double bound = pq < par->pmin ? par->pmin : par->pmax;
+    if ((st = pb->bound(c, bound, &e2)) != WG_OK) {
       b->status = st;
       if (st == WG_EINTR)
-        snprintf(b->reason, sizeof b->reason, "interrupted at %s = %.10g", pn, pb->param(c, 0));
+        snprintf(b->reason, sizeof b->reason, "interrupted at %s = %.10g", pn,
+                 pb->param(c, 0));
       else
-        snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
-      if (st == WG_ENOMEM) {
-        if (err) *err = e2;
-        ret = WG_ENOMEM;
-      }
-      break;
+        snprintf(b->reason, sizeof b->reason,
+                 "could not compute the end point at %s = %.10g: %.160s", pn, bound, e2.msg);
+      return iter_end(it);
     }
-    if (par->progress) par->progress(par->progress_ud, step, pb->param(c, 1), pb->period(c, 1));
-    if (!ep && pb->stop && pb->stop(c, b, b->reason, sizeof b->reason)) break;
-    if (ep) {
-      snprintf(b->reason, sizeof b->reason,
-               "p left [%g, %g]: reached %s = %.10g (%s) after %ld steps", par->pmin, par->pmax,
-               pn, pb->param(c, 1), pq > par->pmax ? "pmax" : "pmin", step);
-      break;
-    }
-    if (!par->fixed_step) {
-      double dn = wg_cont_next_ds(par, ds, kappa);
-      ds = (nrej > 0 && par->hold_after_reject) ? fmin(ds, dn) : dn;
-    }
-    pb->advance(c);
+    ep = 1;
   }
-  if (pb->label_last_ep && b->n > 0 && b->label[b->n - 1] == WG_LB_NONE)
-    b->label[b->n - 1] = WG_LB_EP;
-  return ret;
+  /* special points between the current point and the trial, then the trial */
+  wg_label lab = WG_LB_NONE;
+  st = pb->events(c, b, &lab, &e2);
+  if (st == WG_OK) st = pb->push(c, b, ep ? WG_LB_EP : lab, &e2);
+  if (st != WG_OK) {
+    b->status = st;
+    if (st == WG_EINTR)
+      snprintf(b->reason, sizeof b->reason, "interrupted at %s = %.10g", pn, pb->param(c, 0));
+    else
+      snprintf(b->reason, sizeof b->reason, "%s", e2.msg);
+    if (st == WG_ENOMEM) {
+      if (err) *err = e2;
+      it->ret = WG_ENOMEM;
+    }
+    return iter_end(it);
+  }
+  if (par->progress) par->progress(par->progress_ud, step, pb->param(c, 1), pb->period(c, 1));
+  if (!ep && pb->stop && pb->stop(c, b, b->reason, sizeof b->reason)) return iter_end(it);
+  if (ep) {
+    snprintf(b->reason, sizeof b->reason,
+             "p left [%g, %g]: reached %s = %.10g (%s) after %ld steps", par->pmin, par->pmax,
+             pn, pb->param(c, 1), pq > par->pmax ? "pmax" : "pmin", step);
+    return iter_end(it);
+  }
+  if (!par->fixed_step) {
+    double dn = wg_cont_next_ds(par, ds, kappa);
+    it->ds = (nrej > 0 && par->hold_after_reject) ? fmin(ds, dn) : dn;
+  }
+  pb->advance(c);
+  return 1;
+}
+
+wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_branch *b,
+                          wg_err *err) {
+  wg_cont_iter it;
+  wg_cont_iter_init(&it, pb, par, b);
+  while (wg_cont_iter_step(&it, err)) {
+  }
+  return it.ret;
 }
 
 /* The one set of rules for the continuation and event options of every problem (iter.h). */

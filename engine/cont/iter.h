@@ -69,6 +69,26 @@ typedef struct wg_cont_problem {
 wg_status wg_cont_iterate(const wg_cont_problem *pb, const wg_cont_par *par, wg_branch *b,
                           wg_err *err);
 
+/* The same loop, resumable: a step at a time (the stepping face of wagner.cont.steps). The
+ * iterator copies the problem and the parameters; b is borrowed. wg_cont_iter_step takes one
+ * continuation step (the rows it adds, special points included, are appended to b) and returns
+ * 1 while the branch goes on, 0 once it has ended (then b->status, b->reason say why, and
+ * it->ret is WG_ENOMEM when a row could not be stored); after 0 it does nothing.
+ * wg_cont_iterate is init followed by steps until 0. */
+typedef struct wg_cont_iter {
+  wg_cont_problem pb;
+  wg_cont_par par;
+  wg_branch *b;
+  double ds;   /* the next step's length */
+  long step;   /* steps taken */
+  int done;
+  wg_status ret;
+} wg_cont_iter;
+
+void wg_cont_iter_init(wg_cont_iter *it, const wg_cont_problem *pb, const wg_cont_par *par,
+                       wg_branch *b);
+int wg_cont_iter_step(wg_cont_iter *it, wg_err *err);
+
 /* The one set of rules for the continuation options (pmin < pmax; 0 < dsmin <= dsmax < inf;
  * ds in [dsmin, dsmax], or only ds > 0 for a fixed-step problem (INC); dir = +-1;
  * max_steps >= 0, 0 giving the start point alone; max_iter >= 1, tol > 0, kappa in (0, 1),

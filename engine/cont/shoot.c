@@ -692,13 +692,20 @@ static void sh_advance(void *ctx) {
   pt_swap(&sh->P, &sh->Q);
 }
 
+static void sh_problem(shprob *q, wg_cont_problem *pb) {
+  shoot *sh = q->sh;
+  *q = (shprob){.sh = sh, .c = {.natural = sh->o.natural, .bp_P = NAN}, .amp_max = sh->P.amp};
+  *pb = (wg_cont_problem){.ctx = q, .begin = sh_begin, .correct = sh_correct,
+                          .param = sh_param, .period = sh_period, .bound = sh_bound,
+                          .events = sh_events, .push = sh_push, .stop = sh_stop,
+                          .advance = sh_advance, .label_last_ep = 0};
+}
+
 /* Follows the branch from sh->P (converged, with tangent), appending to b. */
 void wg_sh_run(shoot *sh, wg_branch *b, wg_err *err) {
-  shprob q = {.sh = sh, .c = {.natural = sh->o.natural, .bp_P = NAN}, .amp_max = sh->P.amp};
-  wg_cont_problem pb = {.ctx = &q, .begin = sh_begin, .correct = sh_correct,
-                        .param = sh_param, .period = sh_period, .bound = sh_bound,
-                        .events = sh_events, .push = sh_push, .stop = sh_stop,
-                        .advance = sh_advance, .label_last_ep = 0};
+  shprob q = {.sh = sh};
+  wg_cont_problem pb;
+  sh_problem(&q, &pb);
   wg_cont_par par;
   wg_cont_par_from_opts(&sh->o, &par);
   wg_err e2;
@@ -796,20 +803,11 @@ void wg_sh_fill_stats(shoot *sh, wg_branch *b, long nfev0) {
   b->rhs_evals = sh->s->nfev - nfev0;
 }
 
-/* The common end of every branch start: the first point q inserted at row `at` with label lab,
- * the continuation run, the statistics. WG_OK, or the insertion's error (nothing run). */
-static wg_status push_and_run(shoot *sh, wg_branch *b, long at, const pt *q, wg_label lab,
-                              long nfev0, wg_err *err) {
-  if (wg_sh_push_pt(sh, b, at, q, lab, err) < 0) return err ? err->status : WG_ENOMEM;
-  wg_sh_run(sh, b, err);
-  wg_sh_fill_stats(sh, b, nfev0);
-  return WG_OK;
-}
-
-wg_status wg_cont_lco(wg_system *s, const double *x0, double T0, const wg_cont_opts *o,
-                      wg_branch **out, wg_err *err) {
-  if (!out) return wg_err_set(err, WG_EARG, "cont: no output branch pointer");
-  *out = NULL;
+/* The start of a branch from an orbit: *shp, *bp with the first point pushed (and nothing run),
+ * or an error with both NULL. */
+static wg_status lco_setup(wg_system *s, const double *x0, double T0, const wg_cont_opts *o,
+                           shoot **shp, wg_branch **bp, long *nfev, wg_err *err) {
+  *shp = NULL, *bp = NULL;
   wg_status st = wg_sh_check_opts(s, o, err);
   if (st != WG_OK) return st;
   if ((st = check_segment_starts(s, o, x0, "wg_cont_lco", err)) != WG_OK) return st;
@@ -834,9 +832,11 @@ wg_status wg_cont_lco(wg_system *s, const double *x0, double T0, const wg_cont_o
   if (!o->natural && o->dir < 0)
     for (int i = 0; i < sh->N; i++) sh->P.tz[i] = -sh->P.tz[i];
   if (!o->natural) sh->P.tp = o->dir * fabs(sh->P.tp);
-  if ((st = push_and_run(sh, b, 0, &sh->P, WG_LB_EP, nfev0, err)) != WG_OK) goto fail;
-  wg_sh_shoot_free(sh);
-  *out = b;
+  if (wg_sh_push_pt(sh, b, 0, &sh->P, WG_LB_EP, err) < 0) {
+    st = err ? err->status : WG_ENOMEM;
+    goto fail;
+  }
+  *shp = sh, *bp = b, *nfev = nfev0;
   return WG_OK;
 fail:
   wg_sh_shoot_free(sh);
@@ -844,10 +844,10 @@ fail:
   return st;
 }
 
-wg_status wg_cont_lco_from_hopf(wg_system *s, const wg_hopf *h, double eps,
-                                const wg_cont_opts *o, wg_branch **out, wg_err *err) {
-  if (!out) return wg_err_set(err, WG_EARG, "cont: no output branch pointer");
-  *out = NULL;
+/* The start of a branch from a Hopf point, as lco_setup. */
+static wg_status hopf_setup(wg_system *s, const wg_hopf *h, double eps, const wg_cont_opts *o,
+                            shoot **shp, wg_branch **bp, long *nfev, wg_err *err) {
+  *shp = NULL, *bp = NULL;
   wg_status st = wg_sh_check_opts(s, o, err);
   if (st != WG_OK) return st;
   if ((st = wg_sh_no_segment_starts(o, "wg_cont_lco_from_hopf", err)) != WG_OK) return st;
@@ -940,14 +940,122 @@ wg_status wg_cont_lco_from_hopf(wg_system *s, const wg_hopf *h, double eps,
     if ((st = wg_sh_tangent(sh, q, 0, 1, err)) != WG_OK) goto fail;
   }
   q->ds = eps;
-  if ((st = push_and_run(sh, b, b->n, q, WG_LB_NONE, nfev0, err)) != WG_OK) goto fail;
-  wg_sh_shoot_free(sh);
-  *out = b;
+  if (wg_sh_push_pt(sh, b, b->n, q, WG_LB_NONE, err) < 0) {
+    st = err ? err->status : WG_ENOMEM;
+    goto fail;
+  }
+  *shp = sh, *bp = b, *nfev = nfev0;
   return WG_OK;
 fail:
   wg_sh_shoot_free(sh);
   wg_branch_free(b);
   return st;
+}
+
+/* The one-call forms: the start, then the iterator to the end. */
+static wg_status run_all(wg_status st, shoot *sh, wg_branch *b, long nfev0, wg_branch **out,
+                         wg_err *err) {
+  if (st != WG_OK) return st;
+  wg_sh_run(sh, b, err);
+  wg_sh_fill_stats(sh, b, nfev0);
+  wg_sh_shoot_free(sh);
+  *out = b;
+  return WG_OK;
+}
+
+wg_status wg_cont_lco(wg_system *s, const double *x0, double T0, const wg_cont_opts *o,
+                      wg_branch **out, wg_err *err) {
+  if (!out) return wg_err_set(err, WG_EARG, "cont: no output branch pointer");
+  *out = NULL;
+  shoot *sh;
+  wg_branch *b;
+  long nfev0 = 0;
+  wg_status st = lco_setup(s, x0, T0, o, &sh, &b, &nfev0, err);
+  return run_all(st, sh, b, nfev0, out, err);
+}
+
+wg_status wg_cont_lco_from_hopf(wg_system *s, const wg_hopf *h, double eps,
+                                const wg_cont_opts *o, wg_branch **out, wg_err *err) {
+  if (!out) return wg_err_set(err, WG_EARG, "cont: no output branch pointer");
+  *out = NULL;
+  shoot *sh;
+  wg_branch *b;
+  long nfev0 = 0;
+  wg_status st = hopf_setup(s, h, eps, o, &sh, &b, &nfev0, err);
+  return run_all(st, sh, b, nfev0, out, err);
+}
+
+/* ---- the resumable form (wagner.cont.steps) ---- */
+struct wg_cont_run {
+  shoot *sh;
+  wg_branch *b;
+  int own_b;
+  long nfev0;
+  shprob q;
+  wg_cont_iter it;
+};
+
+static wg_status run_new(wg_status st, shoot *sh, wg_branch *b, long nfev0, wg_cont_run **out,
+                         wg_err *err) {
+  if (st != WG_OK) return st;
+  wg_cont_run *r = calloc(1, sizeof *r);
+  if (!r) {
+    wg_sh_shoot_free(sh);
+    wg_branch_free(b);
+    return wg_err_set(err, WG_ENOMEM, "cont: out of memory");
+  }
+  r->sh = sh, r->b = b, r->own_b = 1, r->nfev0 = nfev0;
+  r->q.sh = sh;
+  wg_cont_problem pb;
+  sh_problem(&r->q, &pb);
+  wg_cont_par par;
+  wg_cont_par_from_opts(&sh->o, &par);
+  par.progress = NULL; /* the caller's loop is the progress */
+  wg_cont_iter_init(&r->it, &pb, &par, b);
+  wg_sh_fill_stats(sh, b, nfev0);
+  *out = r;
+  return WG_OK;
+}
+
+wg_status wg_cont_lco_begin(wg_system *s, const double *x0, double T0, const wg_hopf *h,
+                            double eps, const wg_cont_opts *o, wg_cont_run **out,
+                            wg_err *err) {
+  if (!out) return wg_err_set(err, WG_EARG, "cont: no output run pointer");
+  *out = NULL;
+  shoot *sh;
+  wg_branch *b;
+  long nfev0 = 0;
+  wg_status st = h ? hopf_setup(s, h, eps, o, &sh, &b, &nfev0, err)
+                   : lco_setup(s, x0, T0, o, &sh, &b, &nfev0, err);
+  return run_new(st, sh, b, nfev0, out, err);
+}
+
+int wg_cont_run_step(wg_cont_run *r, wg_err *err) {
+  if (!r || r->it.done) return 0;
+  int more = wg_cont_iter_step(&r->it, err);
+  wg_sh_fill_stats(r->sh, r->b, r->nfev0);
+  if (!more && r->b->n > 0) {
+    /* the system is left at the last point's parameter, as by the one-call form */
+    wg_err e2;
+    wg_err_clear(&e2);
+    wg_sh_set_p(r->sh, r->b->p[r->b->n - 1], &e2);
+  }
+  return more;
+}
+
+wg_branch *wg_cont_run_branch(const wg_cont_run *r) { return r ? r->b : NULL; }
+
+void wg_cont_run_disown(wg_cont_run *r) {
+  if (r) r->own_b = 0;
+}
+
+int wg_cont_run_done(const wg_cont_run *r) { return !r || r->it.done; }
+
+void wg_cont_run_free(wg_cont_run *r) {
+  if (!r) return;
+  wg_sh_shoot_free(r->sh);
+  if (r->own_b) wg_branch_free(r->b);
+  free(r);
 }
 
 wg_status wg_lco_flow(wg_system *s, const double *x0, double T, const wg_cont_opts *o,

@@ -57,33 +57,83 @@ end
 --- wagner.cont.lco(sys, start, opts): start is a Hopf point (wagner.cont.hopf), an orbit
 -- {x0 =, T =}, a converged Trajectory (its last cycle), or a Branch (resume from its last
 -- point, in the direction it was going).
-function M.lco(sys, start, opts)
-  local fn = "wagner.cont.lco"
+-- the start and options of lco as core.cont.lco takes them (a Trajectory or a Branch to resume
+-- turned into an orbit start; the system set at a resumed branch's last point)
+local function lco_args(sys, start, opts, fn)
   opts = opts or {}
-  if type(opts) ~= "table" then error(fn .. ": bad argument #3: options table expected", 2) end
+  if type(opts) ~= "table" then error(fn .. ": bad argument #3: options table expected", 3) end
+  local o = {}
+  for k, v in pairs(opts) do o[k] = v end
+  o.warn = nil
   local mt = getmetatable(start)
   if mt and mt.__name == "wagner.Trajectory" then
     start = start_from_trajectory(start, opts, fn)
   elseif mt and mt.__name == "wagner.Branch" then
     local info = start:info()
-    if info.kind ~= "lco" then error(fn .. ": can only resume a branch of limit cycles", 2) end
+    if info.kind ~= "lco" then error(fn .. ": can only resume a branch of limit cycles", 3) end
     local last = start:point(-1)
-    local o = {}
-    for k, v in pairs(opts) do o[k] = v end
     o.param = o.param or info.param
     if o.dir == nil and #start >= 2 then
       local prev = start:point(-2)
       o.dir = (last.p >= prev.p) and 1 or -1
     end
     sys:set(o.param, last.p)
-    o.warn = nil
-    return warn_undecided(core.cont.lco(sys, { x0 = last.x, T = last.T }, o), fn, opts)
+    start = { x0 = last.x, T = last.T }
   end
-  local o = {}
-  for k, v in pairs(opts) do o[k] = v end
-  o.warn = nil
-  return warn_undecided(core.cont.lco(sys, start, o), fn, opts)
+  return start, o, opts
 end
+
+function M.lco(sys, start, opts)
+  local fn = "wagner.cont.lco"
+  local st, o
+  st, o, opts = lco_args(sys, start, opts, fn)
+  return warn_undecided(core.cont.lco(sys, st, o), fn, opts)
+end
+
+--- wagner.cont.steps(sys, start, opts): the stepping face of wagner.cont.lco (same start, same
+-- options, the same points bit for bit), one continuation step per iteration:
+--   local it = wagner.cont.steps(sys, hopf, { pmax = 1 })
+--   for step in it do print(step.index, step.p, #step.points) end
+--   local b = it.branch                     -- the branch so far, also after a break
+-- Each step is a table: index (1, 2, ...), first and last (the 1-based rows of it.branch the
+-- step added, special points included), points (those rows, as Branch:point gives them), p and
+-- T (of the step's last row) and branch (= it.branch). it.branch holds the start's rows before
+-- the first step. The loop ends with the branch (its info().status and reason say why);
+-- it:close() frees the stepper (the branch stays).
+local Steps = {}
+Steps.__index = Steps
+Steps.__name = "wagner.cont.Steps"
+
+function Steps.__call(it)
+  local first, last = it._run:step()
+  if not first then
+    if not it._warned then
+      it._warned = true
+      warn_undecided(it.branch, "wagner.cont.steps", it._opts)
+    end
+    return nil
+  end
+  it._index = it._index + 1
+  local b = it.branch
+  local pts = {}
+  for k = first, last do pts[#pts + 1] = b:point(k) end
+  local lastpt = pts[#pts]
+  return { index = it._index, first = first, last = last, points = pts, p = lastpt.p, T = lastpt.T,
+           branch = b }
+end
+
+function Steps.done(it) return it._run:done() end
+function Steps.close(it) it._run:close() end
+Steps.__close = Steps.close
+
+function M.steps(sys, start, opts)
+  local fn = "wagner.cont.steps"
+  local st, o
+  st, o, opts = lco_args(sys, start, opts, fn)
+  local run = core.cont.lco_steps(sys, st, o)
+  return setmetatable({ _run = run, branch = run:branch(), _index = 0, _opts = opts }, Steps)
+end
+M.lco_steps = nil
 
 --- wagner.cont.inc(sys, start, opts): incremental numerical continuation (Dimitriadis 2008, Sec. III)
 -- from an orbit {x0 =, T =} or a converged Trajectory; opts as for lco plus m (points per

@@ -94,6 +94,77 @@ describe("wagner.cont on a Hopf normal form", function()
     assert.truthy(b:summary():find("amp x", 1, true))
   end)
 
+  it("steps the LCO branch in a Lua loop: the one-call form's points bit for bit, a break keeps what was done", function()
+    local opts = { pmax = 1, uz = { 0.25 }, progress = false }
+    local function fresh()
+      local s = nf(true)
+      return s, wg.cont.hopf(s, { param = "mu", near = -0.1 })
+    end
+    local s, h = fresh()
+    local ref = wg.cont.lco(s, h, opts)
+    s, h = fresh()
+    local it = wg.cont.steps(s, h, opts)
+    assert.equal(2, #it.branch) -- the start: the Hopf point and the first cycle
+    local seen, n = {}, #it.branch
+    for step in it do
+      assert.equal(#seen + 1, step.index)
+      assert.equal(n + 1, step.first)
+      assert.is_true(step.last >= step.first)
+      assert.equal(step.last - step.first + 1, #step.points)
+      assert.equal(it.branch, step.branch)
+      assert.equal(step.points[#step.points].p, step.p)
+      n = step.last
+      seen[#seen + 1] = step
+    end
+    local b = it.branch
+    assert.equal(#ref, #b)
+    assert.equal(ref:info().steps, #seen)
+    assert.equal(ref:info().reason, b:info().reason)
+    for k = 1, #ref do
+      local p, q = ref:point(k), b:point(k)
+      assert.equal(p.label, q.label)
+      assert.is_true(p.p == q.p and p.T == q.T, k) -- bit for bit
+      for i = 1, 2 do assert.is_true(p.x[i] == q.x[i], k) end
+      -- and the closed form: radius sqrt(mu), period pi
+      if k > 1 then
+        assert.is_true(math.abs(q.amp.x ^ 2 - q.p) < 1e-6 * q.p + 1e-11, k)
+        assert.is_true(math.abs(q.T - math.pi) < 1e-8, k)
+      end
+    end
+    local uz
+    for _, st in ipairs(seen) do
+      for _, pt in ipairs(st.points) do if pt.label == "UZ" then uz = pt end end
+    end
+    assert.truthy(uz) -- special points come with the step that passed them
+    assert.is_true(math.abs(uz.p - 0.25) < 1e-9)
+    assert.is_true(it:done())
+    assert.is_nil(it()) -- an ended loop stays ended
+    -- a break after 3 steps keeps the start and 3 steps' points
+    s, h = fresh()
+    local it3 = wg.cont.steps(s, h, opts)
+    local last
+    for step in it3 do
+      last = step
+      if step.index == 3 then break end
+    end
+    local b3 = it3.branch
+    assert.equal(3, last.index)
+    assert.equal(last.last, #b3)
+    assert.equal(3, b3:info().steps)
+    assert.is_false(it3:done())
+    for k = 1, #b3 do
+      local p, q = ref:point(k), b3:point(k)
+      assert.is_true(p.p == q.p and p.T == q.T and p.x[1] == q.x[1] and p.x[2] == q.x[2], k)
+      if k > 1 then assert.is_true(math.abs(q.amp.x - math.sqrt(q.p)) < 1e-6, k) end
+    end
+    it3:close()
+    assert.equal(#b3, #it3.branch) -- the branch outlives its stepper
+    -- the start and options are checked as by wagner.cont.lco
+    local ok, msg = pcall(wg.cont.steps, s, h, { pmax = 1, ds = -1 })
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.cont.steps", 1, true), msg)
+  end)
+
   it("starts from an orbit and from a trajectory, with a Lua system without Jacobian too", function()
     local s = nf(false)
     s:set("mu", 0.36)

@@ -208,6 +208,27 @@ wg_status wg_cont_lco(wg_system *s, const double *x0, double T0, const wg_cont_o
 wg_status wg_cont_lco_from_hopf(wg_system *s, const wg_hopf *h, double eps,
                                 const wg_cont_opts *o, wg_branch **out, wg_err *err);
 
+/* The same continuation a step at a time (the stepping face, wagner.cont.steps): a run
+ * object holding the problem, the iterator and the branch as it grows. wg_cont_lco_begin
+ * starts from a Hopf point h (eps as for wg_cont_lco_from_hopf) or, with h = NULL, from the
+ * orbit (x0, T0) as wg_cont_lco; it checks and corrects the start (errors as those functions,
+ * *out = NULL) and puts the start's rows in the branch. wg_cont_run_step takes one
+ * continuation step, appending its rows (special points included) to the branch: 1 while the
+ * branch goes on, 0 once it has ended (branch status and reason say why; then nothing more
+ * happens). The points are those of the one-call form with the same options, bit for bit;
+ * o->progress is not called. The run owns its branch until wg_cont_run_disown (the caller
+ * then frees it, after the run or after its last step); wg_cont_run_free frees the rest and
+ * may be called at any step. The system must outlive the run. */
+typedef struct wg_cont_run wg_cont_run;
+wg_status wg_cont_lco_begin(wg_system *s, const double *x0, double T0, const wg_hopf *h,
+                            double eps, const wg_cont_opts *o, wg_cont_run **out,
+                            wg_err *err);
+int wg_cont_run_step(wg_cont_run *r, wg_err *err);
+int wg_cont_run_done(const wg_cont_run *r);
+wg_branch *wg_cont_run_branch(const wg_cont_run *r);
+void wg_cont_run_disown(wg_cont_run *r);
+void wg_cont_run_free(wg_cont_run *r);
+
 /* One periodic orbit: Newton on the shooting equations at fixed p from (x0, T) (updated in
  * place); the monodromy multipliers into mu (nx values sorted by decreasing |mu|, may be
  * NULL). The phase condition fixes x0[k] at the guess's value (k = o->phase_index, or the

@@ -34,6 +34,23 @@ largest real part). The system is left at h.p.]] },
     summary = "Continuation of limit cycles by shooting (Dimitriadis 2008, Sec. II): from a Hopf point, an orbit {x0 =, T =} (with segments = its segment starts for multiple shooting), a converged Trajectory, or a Branch to resume.",
     text = "From a Hopf point the start is Dimitriadis 2008 Eq. 13's eigenvector guess (eps = its amplitude). Floquet multipliers at every point; folds (LP), period doubling (PD), Neimark-Sacker (NS) and branch points (BP) are located and marked.\n"
       .. "Option segments = m (default 1) is multiple shooting: the period in m segments, the unknowns their starts. From an orbit {x0 =, T =} the segment starts are made by integrating x0, which fails for a strongly unstable orbit; give them as start = {T =, segments = X} instead (X an m x nx Matrix or a list of m states, row j the state at (j - 1) T / m; x0 optional, row 1; option segments defaults to m, another value is an error).\n" .. opts },
+  { name = "wagner.cont.steps", sig = "it = wagner.cont.steps(sys, start, {pmax =, ...}); for step in it do ... end; b = it.branch",
+    summary = "The stepping face of wagner.cont.lco: the same start and options, one continuation step per iteration of a Lua loop, giving the same points bit for bit.",
+    text = [[it.branch is the Branch as it grows (the start's rows are in it before the first step: for a
+Hopf start the Hopf point and the first cycle); breaking out of the loop keeps it, with the
+steps done so far (b:info().steps). Each step is a table: index (1, 2, ...), first, last (the
+1-based rows of it.branch the step added, special points included: an LP, PD, NS, BP or UZ
+located inside the step comes before the step's own point), points (those rows, as
+Branch:point gives them), p, T (of the step's last row), branch (= it.branch). The loop ends
+where the one-call form ends; b:info().status and reason say why (an interrupt ends the loop,
+status "interrupted", instead of raising). it:done() is true once the branch has ended;
+it:close() frees the stepper now (the branch stays). The progress line is not shown (the
+loop is the user's). A start is a Hopf point, an orbit {x0 =, T =} (with segments =), a
+converged Trajectory or a Branch to resume, as for wagner.cont.lco.]] },
+  { name = "ContSteps:step", sig = "first, last = run:step()", summary = "The C stepper under wagner.cont.steps (use that): one continuation step; the 1-based rows it appended to the branch, or nothing once the branch has ended.", text = "" },
+  { name = "ContSteps:done", sig = "run:done()", summary = "True once the branch has ended (wagner.cont.steps' it:done()).", text = "" },
+  { name = "ContSteps:branch", sig = "b = run:branch()", summary = "The Branch being stepped (wagner.cont.steps' it.branch).", text = "" },
+  { name = "ContSteps:close", sig = "run:close()", summary = "Frees the stepper now; the branch stays (wagner.cont.steps' it:close()).", text = "" },
   { name = "wagner.cont.switch", sig = "b = wagner.cont.switch(sys, branch, k, {ds = 0.01, dir = 1, pmax =, ...})",
     summary = "Follows the branch that emanates from point k of an LCO branch: a branch point (BP, e.g. a symmetry-breaking pitchfork) or a period doubling (PD: the new branch has twice the period).",
     text = "The new direction is the unit vector of the two-dimensional kernel of the shooting Jacobian (over 2T at a PD) orthogonal to the old branch; the first point lies at distance ds (a fraction of the orbit's amplitude) along it, dir = -1 the other half-branch. param defaults to the branch's. Point 1 of the result is the BP or PD point, then the continuation as wagner.cont.lco (docs/methods/continuation-findings.md).\n" .. opts },
