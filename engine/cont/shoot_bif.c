@@ -15,20 +15,34 @@
 
 /* A corrector solve at arclength s from P along the step's rows (sh->ph, sh->lr; r . tz_P = 1
  * for pseudo-arclength, e_p . tz_P = dir for natural) into q, with its tangent. */
-wg_status wg_sh_correct_at(shoot *sh, const pt *P, double s, pt *q, int natural, wg_err *err) {
+/* The corrector at arclength s from P, its Newton started from the converged point G at
+ * arclength sg of the same step moved along P's tangent, G->u + (s - sg) P->tz (G = P, sg = 0:
+ * the predictor P + s tz); the arclength row is that of s whatever the start. */
+static wg_status correct_from(shoot *sh, const pt *P, double s, const pt *G, double sg, pt *q,
+                              int natural, wg_err *err) {
   int N = sh->N;
   double ref = 0;
-  for (int i = 0; i < N; i++) {
-    q->u[i] = P->u[i] + s * P->tz[i];
-    ref += sh->lr[i] * q->u[i];
-  }
+  for (int i = 0; i < N; i++) ref += sh->lr[i] * (P->u[i] + s * P->tz[i]);
+  for (int i = 0; i < N; i++) q->u[i] = G->u[i] + (s - sg) * P->tz[i];
   sh->lr_ref = ref;
   wg_status st = wg_sh_newton(sh, q, 1, 1, err);
+  if (st == WG_OK && G != P && q->iters < 2) {
+    /* converged at once from a start already on the branch: the monodromy (multipliers,
+     * tangent, test functions) was taken at the start, not at the point; once more from the
+     * point, as from the predictor, where at least two iterations are made */
+    int it1 = q->iters;
+    st = wg_sh_newton(sh, q, 1, 1, err);
+    q->iters += it1;
+  }
   if (st != WG_OK) return st;
   if ((st = wg_sh_finish_point(sh, q, err)) != WG_OK) return st;
   if ((st = wg_sh_tangent(sh, q, natural, sh->o.dir, err)) != WG_OK) return st;
   q->ds = s;
   return WG_OK;
+}
+
+wg_status wg_sh_correct_at(shoot *sh, const pt *P, double s, pt *q, int natural, wg_err *err) {
+  return correct_from(sh, P, s, P, 0.0, q, natural, err);
 }
 
 
@@ -74,11 +88,21 @@ wg_status wg_sh_locate(shoot *sh, const pt *P, double sb, double fa, double fb, 
     }
     devQ = sqrt(sq);
   }
+  /* Each trial's Newton starts from the converged point of the step nearest in arclength (P
+   * at 0, the step's end at sb, or the last trial) moved along the tangent: as the bracket
+   * shrinks the start is ever closer to the branch and Newton needs fewer iterations than
+   * from the predictor P + s tz (the trial is the same to the corrector's tolerance). */
+  const double sQ = sb;
+  double sX = 0;
   for (int it = 0; it < 40; it++) {
     double s = (fb != fa) ? sb - fb * (sb - sa) / (fb - fa) : 0.5 * (sa + sb);
     if (!(s > fmin(sa, sb) && s < fmax(sa, sb))) s = 0.5 * (sa + sb);
+    const pt *G = P;
+    double sg = 0;
+    if (fabs(s - sQ) < fabs(s - sg)) G = Qe, sg = sQ;
+    if (have && fabs(s - sX) < fabs(s - sg)) G = &sh->X, sg = sX;
     wg_err e2;
-    st = wg_sh_correct_at(sh, P, s, &sh->Y, natural, &e2);
+    st = correct_from(sh, P, s, G, sg, &sh->Y, natural, &e2);
     if (st == WG_OK && !natural && off_branch(sh, P, s, &sh->Y, devQ, sb)) st = WG_ENOCONV;
     if (st == WG_EINTR) {
       if (err) *err = e2;
@@ -95,6 +119,7 @@ wg_status wg_sh_locate(shoot *sh, const pt *P, double sb, double fa, double fb, 
     }
     wg_sh_pt_copy(&sh->X, &sh->Y, sh->nx, sh->nm);
     have = 1;
+    sX = s;
     double f = test_value(sh, &sh->X, type, target);
     if (!isfinite(f)) break;
     if (f == 0 || fabs(f) <= ftol) break;
