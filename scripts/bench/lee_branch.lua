@@ -9,8 +9,10 @@
 -- In the same run, interleaved with those: the old default step control (hold_after_reject =
 -- false: the step may grow right after a rejected trial) and the default settings with a
 -- state-scale floor amp_floor = 0.3 in the scaled norm (the steps next to the Hopf point
--- then stop being fractions of a vanishing amplitude); their times and ratios to the old
--- defaults are reported.
+-- then stop being fractions of a vanishing amplitude), and the fastest settings found
+-- (jacobian = "broyden": the variational Jacobian at the first iteration of each step and at
+-- the converged point, Broyden's updates between; eps = 0.01, a first cycle ten times the
+-- automatic one); their times and ratios to the old defaults are reported.
 -- Accuracy (untimed): the branch with the default settings and UZ points at U*/U*_L = 1.2,
 -- 1.6, 2.0, 2.2 and 2.5 (three passes through 2.0 and 2.2, between the folds) against the
 -- same branch with tight settings (rtol 1e-12, newton_tol 1e-12, 2048 samples per orbit for
@@ -20,7 +22,7 @@
 -- JSON keys: seconds, steps, newton_iterations, rhs_evals, flows, points, folds (U*/U*_L of
 -- the LP points), amp_rel_err (the accuracy above), target_seconds (0.4); seconds_old, ratio
 -- (default / old), newton_iterations_old; seconds_floor, ratio_floor, amp_rel_err_floor,
--- newton_iterations_floor.
+-- newton_iterations_floor; seconds_fast, ratio_fast, amp_rel_err_fast, newton_iterations_fast.
 local wg = require "wagner"
 local cli = require "wagner.cli"
 
@@ -38,13 +40,14 @@ local variants = {
   { name = "default" },
   { name = "old", hold_after_reject = false },
   { name = "floor", amp_floor = 0.3 },
+  { name = "fast", jacobian = "broyden", eps = 0.01 },
 }
 local best, branches = {}, {}
 for _, v in ipairs(variants) do best[v.name] = math.huge end
 for _ = 1, runs do
   for _, v in ipairs(variants) do
     local o = { pmax = 2.6 * UL, progress = false, hold_after_reject = v.hold_after_reject,
-                amp_floor = v.amp_floor }
+                amp_floor = v.amp_floor, jacobian = v.jacobian, eps = v.eps }
     local t0 = wg.walltime()
     branches[v.name] = wg.cont.lco(sys, hopf, o)
     best[v.name] = math.min(best[v.name], wg.walltime() - t0)
@@ -56,6 +59,7 @@ local info = branch:info()
 -- accuracy (untimed): the default settings against tight ones, at the UZ points
 local defaults = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, uz = uz, progress = false })
 local floored = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, uz = uz, amp_floor = 0.3, progress = false })
+local fast = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, uz = uz, jacobian = "broyden", eps = 0.01, progress = false })
 local ref = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL, uz = uz, rtol = 1e-12, atol = 1e-14,
                                      tol = 1e-12, nsamples = 2048, progress = false })
 local function uzpoints(b)
@@ -77,6 +81,7 @@ local function amp_err(b)
 end
 local err, na = amp_err(defaults)
 local err_floor = amp_err(floored)
+local err_fast, na_fast = amp_err(fast)
 local a = { n = na }
 local folds = {}
 for _, sp in ipairs(branch:special()) do
@@ -97,6 +102,9 @@ print(string.format("  old step control (hold_after_reject = false): %.4f s, %d 
                     best.old, io_.steps, io_.rejected, io_.newton_iterations, best.default / best.old))
 print(string.format("  amp_floor = 0.3: %.4f s, %d steps (%d rejected), %d Newton iterations, amplitude error %.2e; floor/old = %.3f",
                     best.floor, fo.steps, fo.rejected, fo.newton_iterations, err_floor, best.floor / best.old))
+local fa = branches.fast:info()
+print(string.format("  jacobian = \"broyden\", eps = 0.01: %.4f s, %d steps (%d rejected), %d Newton iterations, %d flows, amplitude error %.2e (%d UZ points); fast/old = %.3f",
+                    best.fast, fa.steps, fa.rejected, fa.newton_iterations, fa.flows, err_fast, na_fast, best.fast / best.old))
 cli.finish(opts, {
   seconds = best.default, steps = info.steps, newton_iterations = info.newton_iterations,
   rhs_evals = info.rhs_evals, flows = info.flows, points = info.points, folds = folds,
@@ -104,4 +112,6 @@ cli.finish(opts, {
   seconds_old = best.old, ratio = best.default / best.old, newton_iterations_old = io_.newton_iterations,
   seconds_floor = best.floor, ratio_floor = best.floor / best.old, amp_rel_err_floor = err_floor,
   newton_iterations_floor = fo.newton_iterations,
+  seconds_fast = best.fast, ratio_fast = best.fast / best.old, amp_rel_err_fast = err_fast,
+  newton_iterations_fast = fa.newton_iterations, uz_points_fast = na_fast,
 })

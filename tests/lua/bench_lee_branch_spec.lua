@@ -9,7 +9,8 @@ describe("scripts/bench/lee_branch.lua", function()
     assert.truthy(out:find("LCO branch from the Hopf point", 1, true))
     for _, k in ipairs { "seconds", "steps", "newton_iterations", "rhs_evals", "flows", "points", "amp_rel_err",
                          "seconds_old", "ratio", "newton_iterations_old", "seconds_floor", "ratio_floor",
-                         "amp_rel_err_floor", "newton_iterations_floor" } do
+                         "amp_rel_err_floor", "newton_iterations_floor", "seconds_fast", "ratio_fast",
+                         "amp_rel_err_fast", "newton_iterations_fast" } do
       assert.is_true(type(j[k]) == "number" and j[k] >= 0, k)
     end
     assert.equal(2, #j.folds)
@@ -19,6 +20,9 @@ describe("scripts/bench/lee_branch.lua", function()
     -- control, and with the state-scale floor
     assert.is_true(j.amp_rel_err < 1.5e-5, j.amp_rel_err)
     assert.is_true(j.amp_rel_err_floor < 1.5e-5, j.amp_rel_err_floor)
+    -- and with the fastest settings found (Broyden between variational Jacobians, eps = 0.01)
+    assert.is_true(j.amp_rel_err_fast < 1.5e-5, j.amp_rel_err_fast)
+    assert.equal(9, j.uz_points_fast)
     -- the new step control takes fewer corrector iterations than the old one (a count, not a time)
     assert.is_true(j.newton_iterations < j.newton_iterations_old, j.newton_iterations)
     assert.equal(9, j.uz_points)
