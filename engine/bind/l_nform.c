@@ -97,6 +97,8 @@ static int l_hopf(lua_State *L) {
   lua_pushstring(L, s->pname[ip]);
   lua_setfield(L, -2, "param");
   lua_pushnumber(L, nf->p_c);
+  lua_setfield(L, -2, "p"); /* the settled name (docs/names.md); p_c kept */
+  lua_pushnumber(L, nf->p_c);
   lua_setfield(L, -2, "p_c");
   lua_pushnumber(L, nf->omega);
   lua_setfield(L, -2, "omega");

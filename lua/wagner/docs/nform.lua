@@ -4,7 +4,7 @@ return {
     summary = "The normal form w' = lambda(p) w + c1 w|w|^2 at a Hopf point of any system (hopf from wagner.cont.hopf): eigenvectors, dlambda/dp, the cubic coefficient c1 with its center-manifold terms, super/subcritical.",
     text = [[Normalisation: A q = i omega q with |q| = 1, A^T p = -i omega p with <p, q> = conj(p).q = 1,
 x = x_E + w q + conj(w q) + (1/2) h20 w^2 + h11 |w|^2 + ... (Kuznetsov's projection method).
-Fields: param, p_c (the parameter at the Hopf point), omega (rad per unit time), period, x (the
+Fields: param, p (the parameter at the Hopf point; p_c is the same, kept), omega (rad per unit time), period, x (the
 equilibrium, refined by Newton), xp (dx_E/dp), dlambda (Complex: d lambda/dp of the critical
 eigenvalue, including the equilibrium's motion), dlambda_shift (the part due to x_E moving),
 c1 (Complex), c1_cubic (its part (1/2) <p, C(q,q,conj q)>; the rest is the quadratic terms'
