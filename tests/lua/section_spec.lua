@@ -108,9 +108,9 @@ describe("wagner.model.section", function()
     local M, B, K = wg.model.section(p):matrices()
     local m = 20 * pi * 1.225 * 0.49
     local Ia = m * 0.49 * 0.24
-    assert.is_true(M:close(wg.mat { { m, m * 0.7 * 0.1 }, { m * 0.7 * 0.1, Ia } }, 1e-14))
-    assert.is_true(K:close(wg.mat { { m * 10 ^ 2, 0 }, { 0, Ia * 25 ^ 2 } }, 1e-14))
-    assert.is_true(B:close(wg.mat { { m * 2 * 0.01 * 10, 0 }, { 0, Ia * 2 * 0.02 * 25 } }, 1e-14))
+    assert.is_true(M:allclose(wg.mat { { m, m * 0.7 * 0.1 }, { m * 0.7 * 0.1, Ia } }, 1e-14))
+    assert.is_true(K:allclose(wg.mat { { m * 10 ^ 2, 0 }, { 0, Ia * 25 ^ 2 } }, 1e-14))
+    assert.is_true(B:allclose(wg.mat { { m * 2 * 0.01 * 10, 0 }, { 0, Ia * 2 * 0.02 * 25 } }, 1e-14))
   end)
 
   it("quasi-steady Q(ik) is Theodorsen's lift and moment with C(k) = 1, derived by hand", function()
@@ -248,7 +248,7 @@ describe("wagner.model.section", function()
     local A1 = wg.model.section(p):A(4)
     p.wagner_coeffs = { A1 = 0.2, b1 = 0.1, A2 = 0.3, b2 = 0.5 }
     local A2 = wg.model.section(p):A(4)
-    assert.is_true(A1:close(wg.model.section(wg.data.load("lee_airfoil")):A(4), 0, 0))
+    assert.is_true(A1:allclose(wg.model.section(wg.data.load("lee_airfoil")):A(4), 0, 0))
     -- rows 5..8 are w' = (V/b)(etahat - b_l w): diagonal -(V/b) b_l in Lee's order
     local d = { -0.1, -0.5, -0.1, -0.5 }
     for i = 1, 4 do assert.is_true(math.abs(A2(4 + i, 4 + i) - 4 * d[i]) < 1e-15) end

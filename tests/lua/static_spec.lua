@@ -180,7 +180,7 @@ describe("wagner.model.bact and wagner.model.nata", function()
     local M2, B2, K2 = m2:matrices()
     for _, pair in ipairs { { M1, M2 }, { B1, B2 }, { K1, K2 }, { m1:Q(0.07), m2:Q(0.07) },
                             { m1:A(30, 1.1), m2:A(30, 1.1) } } do
-      assert.is_true(pair[1]:close(pair[2], 1e-14, 0), "differ")
+      assert.is_true(pair[1]:allclose(pair[2], 1e-14, 0), "differ")
     end
   end
 
@@ -238,7 +238,7 @@ describe("wagner.model.bact and wagner.model.nata", function()
     assert.truthy(errmsg(wg.model.nata, { I_alpha = 0.07, I_cg = 0.05 }):find("give I_alpha", 1, true))
     -- span scales the aerodynamics only
     local s = wg.model.nata { span = 0.6 }
-    assert.is_true(s:Q(0.1):close(0.6 * wg.model.nata():Q(0.1), 1e-14, 0))
+    assert.is_true(s:Q(0.1):allclose(0.6 * wg.model.nata():Q(0.1), 1e-14, 0))
   end)
 
   it("reject unknown fields and bad values with clear messages", function()
