@@ -1,0 +1,85 @@
+/* libFuzzer harness for the readers reached from Lua (tests/fuzz/readers.lua): one lua_State per
+ * process with the engine's compiled core preloaded (package.preload["wagner.core"]) and
+ * package.path on the source tree's lua/ folder, as the stock interpreter would see it. Each
+ * input is written to a scratch file and readers[WG_FUZZ_READER].read(path) is called under
+ * lua_pcall: a Lua error is a refusal (fine); a crash, a leak, a sanitizer report or a hang is a
+ * finding. A full collection after every input runs the __gc paths of what the reader made. */
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <lauxlib.h>
+#include <lua.h>
+#include <lualib.h>
+
+#include "fuzz_common.h"
+
+#ifndef WG_FUZZ_READER
+#error "WG_FUZZ_READER (the name of the reader in readers.lua) must be defined"
+#endif
+#ifndef WG_FUZZ_LUA_DIR
+#error "WG_FUZZ_LUA_DIR (the source tree's lua/ folder) must be defined"
+#endif
+#ifndef WG_FUZZ_DIR
+#error "WG_FUZZ_DIR (the folder of readers.lua) must be defined"
+#endif
+
+int luaopen_wagner_core(lua_State *L);
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static lua_State *Lstate;
+static int read_ref = LUA_NOREF;
+static char ext[16];
+static int show_errors; /* WG_FUZZ_SHOW_ERRORS=1: print every refusal (to triage a corpus) */
+
+static void die(const char *what) {
+  fprintf(stderr, "fuzz_lua(%s): %s\n", WG_FUZZ_READER, what);
+  abort();
+}
+
+int LLVMFuzzerInitialize(int *argc, char ***argv) {
+  (void)argc;
+  (void)argv;
+  lua_State *L = luaL_newstate();
+  if (L == NULL) die("cannot create a Lua state");
+  luaL_openlibs(L);
+  luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
+  lua_pushcfunction(L, luaopen_wagner_core);
+  lua_setfield(L, -2, "wagner.core");
+  lua_pop(L, 1);
+  /* the source tree first, then the interpreter's default path (dkjson) */
+  lua_getglobal(L, "package");
+  lua_getfield(L, -1, "path");
+  lua_pushfstring(L, "%s/?.lua;%s/?/init.lua;%s/?.lua;%s", WG_FUZZ_LUA_DIR, WG_FUZZ_LUA_DIR,
+                  WG_FUZZ_DIR, lua_tostring(L, -1));
+  lua_setfield(L, -3, "path");
+  lua_pop(L, 2);
+  lua_getglobal(L, "require");
+  lua_pushstring(L, "readers");
+  if (lua_pcall(L, 1, 1, 0) != LUA_OK) die(lua_tostring(L, -1));
+  if (lua_getfield(L, -1, WG_FUZZ_READER) != LUA_TTABLE) die("no such reader in readers.lua");
+  if (lua_getfield(L, -1, "ext") != LUA_TSTRING) die("the reader has no ext");
+  snprintf(ext, sizeof ext, "%s", lua_tostring(L, -1));
+  lua_pop(L, 1);
+  if (lua_getfield(L, -1, "read") != LUA_TFUNCTION) die("the reader has no read function");
+  read_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  lua_settop(L, 0);
+  const char *show = getenv("WG_FUZZ_SHOW_ERRORS");
+  show_errors = show != NULL && show[0] == '1';
+  Lstate = L;
+  return 0;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  lua_State *L = Lstate;
+  const char *path = wg_fuzz_file(data, size, ext);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, read_ref);
+  lua_pushstring(L, path);
+  if (lua_pcall(L, 1, 0, 0) != LUA_OK && show_errors) /* an error is a refusal */
+    fprintf(stderr, "fuzz_lua(%s): %s\n", WG_FUZZ_READER, luaL_tolstring(L, -1, NULL));
+  lua_settop(L, 0);
+  lua_gc(L, LUA_GCCOLLECT);
+  return 0;
+}
