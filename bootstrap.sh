@@ -2,7 +2,8 @@
 # Wagner set-up on Debian 12: installs the Debian packages that are missing, builds, and then
 #   bash bootstrap.sh quickstart   runs the main analysis (scripts/cont/lee_airfoil.lua)
 #   bash bootstrap.sh test         runs every test: the full suite in a normal build, then the
-#                                  full suite again in an AddressSanitizer + UBSan build
+#                                  full suite again in an AddressSanitizer + UBSan build, then
+#                                  every fuzz harness for 30 s (tests/fuzz/run.sh, clang)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
@@ -23,6 +24,7 @@ packages=(
   libedit-dev                            # line editing for the REPL
   lua-busted lua-dkjson                  # Lua test runner; JSON output
   python3-scipy                          # only for the benchmarks' SciPy baselines (scripts/bench)
+  clang libclang-rt-14-dev               # only for the fuzz harnesses (libFuzzer, tests/fuzz)
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -55,3 +57,6 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DWG_SANITIZE=ON -DWG_WERROR=O
 cmake --build build-asan -j"$jobs"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$jobs")
+
+echo "== fuzzing (libFuzzer, ASan + UBSan: tests/fuzz/run.sh, 30 s per harness) =="
+bash tests/fuzz/run.sh 30
