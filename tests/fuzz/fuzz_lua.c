@@ -3,7 +3,13 @@
  * package.path on the source tree's lua/ folder, as the stock interpreter would see it. Each
  * input is written to a scratch file and readers[WG_FUZZ_READER].read(path) is called under
  * lua_pcall: a Lua error is a refusal (fine); a crash, a leak, a sanitizer report or a hang is a
- * finding. A full collection after every input runs the __gc paths of what the reader made. */
+ * finding. A full collection after every input runs the __gc paths of what the reader made.
+ *
+ * Coverage: the engine's C code is instrumented (-fsanitize=fuzzer-no-link), the Lua code the
+ * readers run (lua/wagner, dkjson) is not; a line hook on the main thread feeds pairs of
+ * consecutive (source, line) into libFuzzer's extra counters, so a mutation that reaches new Lua
+ * lines of a reader is kept as well. (Coroutines, such as the one wagner.data.load runs a data
+ * file in, have hooks of their own and are not counted.) */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -28,6 +34,22 @@
 int luaopen_wagner_core(lua_State *L);
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* libFuzzer reads (and clears before every input) the counters of this section */
+#define WG_LUA_EDGES 65536u
+__attribute__((used, section("__libfuzzer_extra_counters"))) static uint8_t lua_edges[WG_LUA_EDGES];
+static uint32_t prev_loc;
+
+static void line_hook(lua_State *L, lua_Debug *ar) {
+  if (!lua_getinfo(L, "S", ar) || ar->source == NULL) return;
+  /* the chunk name's address identifies the chunk: the readers' chunks are loaded once and
+   * stay (package.loaded), so the address is stable for the whole run */
+  uint64_t h = ((uint64_t)(uintptr_t)ar->source ^ ((uint64_t)(uint32_t)ar->currentline << 40)) *
+               0x9E3779B97F4A7C15u;
+  uint32_t loc = (uint32_t)(h >> 48);
+  lua_edges[(loc ^ prev_loc) % WG_LUA_EDGES]++;
+  prev_loc = loc >> 1;
+}
 
 static lua_State *Lstate;
 static int read_ref = LUA_NOREF;
@@ -66,6 +88,8 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
   if (lua_getfield(L, -1, "read") != LUA_TFUNCTION) die("the reader has no read function");
   read_ref = luaL_ref(L, LUA_REGISTRYINDEX);
   lua_settop(L, 0);
+  const char *nocov = getenv("WG_FUZZ_NO_LUA_COVERAGE"); /* =1: C coverage only (faster) */
+  if (nocov == NULL || nocov[0] != '1') lua_sethook(L, line_hook, LUA_MASKLINE, 0);
   const char *show = getenv("WG_FUZZ_SHOW_ERRORS");
   show_errors = show != NULL && show[0] == '1';
   Lstate = L;
@@ -75,6 +99,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   lua_State *L = Lstate;
   const char *path = wg_fuzz_file(data, size, ext);
+  prev_loc = 0;
   lua_rawgeti(L, LUA_REGISTRYINDEX, read_ref);
   lua_pushstring(L, path);
   if (lua_pcall(L, 1, 0, 0) != LUA_OK && show_errors) /* an error is a refusal */
