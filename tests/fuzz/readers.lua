@@ -80,10 +80,30 @@ readers.rom_csv = { ext = ".csv", read = function(path)
   local _ = r.u:nrows() + r.y:nrows()
 end }
 
--- model data files through the sandboxed loader (wagner.data.load)
+-- model data files through the sandboxed loader (wagner.data.load). The file runs in a
+-- coroutine with a hook of its own (no Lua coverage), so the table it returns is walked here:
+-- tables of other shapes reach these lines other numbers of times, which libFuzzer counts as
+-- new features, and keeps seeds and mutants of other shapes apart.
+local function walk(v, depth)
+  if type(v) ~= "table" or depth > 32 then return 0 end
+  local n = 0 -- each kind of key and value on a line of its own
+  for k, x in pairs(v) do
+    if math.type(k) == "integer" then n = n + 1
+    elseif math.type(k) == "float" then n = n + 1
+    elseif type(k) == "string" then n = n + #k
+    end
+    local tx = math.type(x) or type(x)
+    if tx == "table" then n = n + walk(x, depth + 1)
+    elseif tx == "integer" then n = n + 1
+    elseif tx == "float" then n = n + 1
+    elseif tx == "string" then n = n + #x
+    elseif tx == "boolean" then n = n + 1
+    end
+  end
+  return n
+end
 readers.data = { ext = ".lua", read = function(path)
-  local t = wg.data.load(path)
-  local _ = type(t)
+  walk(wg.data.load(path), 1)
 end }
 
 return readers
