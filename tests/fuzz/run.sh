@@ -39,11 +39,18 @@ run_one() {
   local h=$1 dir="$work/corpus/$h" log="$work/$h.log"
   mkdir -p "$dir"
   cp tests/fuzz/corpus/"$h"/* "$dir"/
+  local dict=""
+  case "$h" in
+    branch_json|rbf|rom_json) dict=json ;;
+    op4|op4_lua) dict=op4 ;;
+    csv|csv_lua|rom_csv|branch_csv) dict=csv ;;
+    data) dict=lua ;;
+  esac
   local rc=0
   (cd "$work" && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
      "$root/$build/tests/fuzz/fuzz_$h" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
-       -print_final_stats=1 -artifact_prefix="$work/artifacts/$h-" "$dir" >"$log" 2>&1) || rc=$?
+       -dict="$root/tests/fuzz/dict/$dict.dict" -print_final_stats=1 -artifact_prefix="$work/artifacts/$h-" "$dir" >"$log" 2>&1) || rc=$?
   local execs
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   local what=ok
