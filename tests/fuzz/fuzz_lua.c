@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <lauxlib.h>
 #include <lua.h>
@@ -49,6 +50,57 @@ static void line_hook(lua_State *L, lua_Debug *ar) {
   uint32_t loc = (uint32_t)(h >> 48);
   lua_edges[(loc ^ prev_loc) % WG_LUA_EDGES]++;
   prev_loc = loc >> 1;
+}
+
+/* Refusals, and those whose message names no function (a raw Lua runtime error such as
+ * "cont.lua:140: attempt to index a nil value"): counted, the first distinct ones kept, and
+ * printed at exit as "fuzz_lua(<reader>): refusals N, naming no function M" (issue 13 asks that
+ * every error name its function; these are findings for that work, not failures here). */
+#define WG_MAX_UNNAMED 16
+static long refusals, unnamed;
+static char *unnamed_msg[WG_MAX_UNNAMED];
+static long unnamed_count[WG_MAX_UNNAMED];
+
+static int names_function(const char *m) {
+  /* skip the position "<chunk>:<line>: " that error() adds */
+  const char *p = strstr(m, ": ");
+  if (p != NULL && p > m && p[-1] >= '0' && p[-1] <= '9') m = p + 2;
+  static const char *const prefixes[] = {"wagner.", "Branch:", "RBF:", "NARX:", "Model:",
+                                         "Matrix:", "Trajectory:", NULL};
+  for (int i = 0; prefixes[i] != NULL; i++)
+    if (strncmp(m, prefixes[i], strlen(prefixes[i])) == 0) return 1;
+  return 0;
+}
+
+static void note_refusal(const char *msg, const char *path) {
+  refusals++;
+  if (names_function(msg)) return;
+  unnamed++;
+  char buf[512];
+  const char *hit = strstr(msg, path); /* the scratch file's name changes with the pid */
+  if (hit != NULL)
+    snprintf(buf, sizeof buf, "%.*s<input>%s", (int)(hit - msg), msg, hit + strlen(path));
+  else
+    snprintf(buf, sizeof buf, "%s", msg);
+  for (int i = 0; i < WG_MAX_UNNAMED; i++) {
+    if (unnamed_msg[i] == NULL) {
+      unnamed_msg[i] = strdup(buf);
+      unnamed_count[i] = 1;
+      return;
+    }
+    if (strcmp(unnamed_msg[i], buf) == 0) {
+      unnamed_count[i]++;
+      return;
+    }
+  }
+}
+
+static void print_refusals(void) {
+  fprintf(stderr, "fuzz_lua(%s): refusals %ld, naming no function %ld\n", WG_FUZZ_READER,
+          refusals, unnamed);
+  for (int i = 0; i < WG_MAX_UNNAMED && unnamed_msg[i] != NULL; i++)
+    fprintf(stderr, "fuzz_lua(%s): unnamed x%ld: %s\n", WG_FUZZ_READER, unnamed_count[i],
+            unnamed_msg[i]);
 }
 
 static lua_State *Lstate;
@@ -92,6 +144,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
   if (nocov == NULL || nocov[0] != '1') lua_sethook(L, line_hook, LUA_MASKLINE, 0);
   const char *show = getenv("WG_FUZZ_SHOW_ERRORS");
   show_errors = show != NULL && show[0] == '1';
+  atexit(print_refusals);
   Lstate = L;
   return 0;
 }
@@ -102,8 +155,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   prev_loc = 0;
   lua_rawgeti(L, LUA_REGISTRYINDEX, read_ref);
   lua_pushstring(L, path);
-  if (lua_pcall(L, 1, 0, 0) != LUA_OK && show_errors) /* an error is a refusal */
-    fprintf(stderr, "fuzz_lua(%s): %s\n", WG_FUZZ_READER, luaL_tolstring(L, -1, NULL));
+  if (lua_pcall(L, 1, 0, 0) != LUA_OK) { /* an error is a refusal */
+    const char *msg = luaL_tolstring(L, -1, NULL);
+    note_refusal(msg, path);
+    if (show_errors) fprintf(stderr, "fuzz_lua(%s): %s\n", WG_FUZZ_READER, msg);
+  }
   lua_settop(L, 0);
   lua_gc(L, LUA_GCCOLLECT);
   return 0;

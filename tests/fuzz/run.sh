@@ -59,7 +59,11 @@ run_one() {
     # UBSan reports read "runtime error:", without an "ERROR:" line
     if grep -q 'runtime error:' "$log"; then what="$what,ubsan"; fi
   fi
-  echo "$h ${execs:-?} $what" >"$work/$h.result"
+  # Lua harnesses: refusals, and those naming no function (reported, not a failure)
+  local ref
+  ref=$(sed -n 's/^fuzz_lua([a-z_0-9]*): refusals \([0-9]*\), naming no function \([0-9]*\)$/\1\/\2/p' "$log" | tail -1)
+  grep '^fuzz_lua([a-z_0-9]*): unnamed' "$log" >"$work/$h.unnamed" || true
+  echo "$h ${execs:-?} ${ref:--} $what" >"$work/$h.result"
   echo "fuzz: $h: ${execs:-?} executions in ${secs} s: $what"
 }
 
@@ -73,12 +77,16 @@ done
 wait
 
 failed=0
-printf '%-12s %12s  %s\n' harness executions result
+printf '%-12s %12s %22s  %s\n' harness executions 'refused/naming-none' result
 for h in "${harnesses[@]}"; do
-  read -r name execs what <"$work/$h.result"
-  printf '%-12s %12s  %s\n' "$name" "$execs" "$what"
+  read -r name execs ref what <"$work/$h.result"
+  printf '%-12s %12s %22s  %s\n' "$name" "$execs" "$ref" "$what"
   [ "$what" = ok ] || failed=$((failed + 1))
 done
+if cat "$work"/*.unnamed 2>/dev/null | grep -q .; then
+  echo "fuzz: refusals whose message names no function (issue 13, point 5; not failures here):"
+  cat "$work"/*.unnamed | cut -c1-300
+fi
 if [ "$failed" -gt 0 ]; then
   echo "fuzz: $failed harness(es) found something: logs and inputs in $work (artifacts/)" >&2
   exit 1
