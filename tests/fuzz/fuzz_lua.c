@@ -52,7 +52,8 @@ static void line_hook(lua_State *L, lua_Debug *ar) {
   prev_loc = loc >> 1;
 }
 
-/* Refusals, and those whose message names no function (a raw Lua runtime error such as
+/* Refusals (and the errors of the calls readers.lua makes on what was read, wg_fuzz_note),
+ * and those whose message names no function (a raw Lua runtime error such as
  * "cont.lua:140: attempt to index a nil value"): counted, the first distinct ones kept, and
  * printed at exit as "fuzz_lua(<reader>): refusals N, naming no function M" (issue 13 asks that
  * every error name its function; these are findings for that work, not failures here). */
@@ -103,6 +104,14 @@ static void print_refusals(void) {
             unnamed_msg[i]);
 }
 
+static const char *scratch_path; /* the current input's file */
+
+/* wg_fuzz_note(msg): readers.lua reports the errors of what it does with a result it read */
+static int l_note(lua_State *L) {
+  note_refusal(luaL_tolstring(L, 1, NULL), scratch_path != NULL ? scratch_path : "");
+  return 0;
+}
+
 static lua_State *Lstate;
 static int read_ref = LUA_NOREF;
 static char ext[16];
@@ -119,6 +128,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
   lua_State *L = luaL_newstate();
   if (L == NULL) die("cannot create a Lua state");
   luaL_openlibs(L);
+  lua_register(L, "wg_fuzz_note", l_note);
   luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
   lua_pushcfunction(L, luaopen_wagner_core);
   lua_setfield(L, -2, "wagner.core");
@@ -152,6 +162,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   lua_State *L = Lstate;
   const char *path = wg_fuzz_file(data, size, ext);
+  scratch_path = path;
   prev_loc = 0;
   lua_rawgeti(L, LUA_REGISTRYINDEX, read_ref);
   lua_pushstring(L, path);

@@ -7,7 +7,14 @@ local wg = require "wagner"
 
 local readers = {}
 
-local function try(f, ...) return pcall(f, ...) end
+-- try(f, ...): pcall, reporting an error to the harness (counted, and kept when it names no
+-- function)
+local note = rawget(_G, "wg_fuzz_note") or function() end
+local function try(f, ...)
+  local r = table.pack(pcall(f, ...))
+  if not r[1] then note(r[2]) end
+  return table.unpack(r, 1, r.n)
+end
 
 -- OUTPUT4 through the binding's copy (wagner.io.op4.read) and, when the file has the matrices
 -- of a modal model, through wagner.model.from_op4
