@@ -26,7 +26,7 @@ ncpu=$(nproc 2>/dev/null || echo 2)
 jobs=${WG_FUZZ_JOBS:-$(( ncpu >= 2 ? 2 : 1 ))}
 build=${WG_FUZZ_BUILD:-build-fuzz}
 work=${WG_FUZZ_WORK:-$(mktemp -d "${TMPDIR:-/tmp}/wagner-fuzz.XXXXXX")}
-mkdir -p "$work/artifacts"
+mkdir -p "$work/artifacts" "$work/tmp"
 
 echo "== fuzz: building $build (clang, libFuzzer, ASan + UBSan) =="
 CC=clang cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWG_FUZZ=ON -DWG_SANITIZE=ON \
@@ -47,7 +47,8 @@ run_one() {
     data) dict=lua ;;
   esac
   local rc=0
-  (cd "$work" && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
+  # TMPDIR: the harness's scratch file, left behind when the harness dies, goes with the work
+  (cd "$work" && TMPDIR="$work/tmp" ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
      "$root/$build/tests/fuzz/fuzz_$h" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
        -dict="$root/tests/fuzz/dict/$dict.dict" -print_final_stats=1 -artifact_prefix="$work/artifacts/$h-" "$dir" >"$log" 2>&1) || rc=$?
