@@ -960,6 +960,10 @@ static int branch_tostring(lua_State *L) {
 /* wagner.cont.branch_from{kind =, param =, nx =, points = {{p =, T =, x = {..}, max = {..},
  *   min = {..}, mu = {{re, im}, ...}, mu_err =, stable =, iters =, ds =, label =}, ...},
  *   names = {...}} -> Branch (the inverse of the Lua layer's Branch:json) */
+/* the most states a branch file may declare (far above any system; a bound on what is sized
+ * from the file) */
+#define WG_BRANCH_MAXNX 100000
+
 static int l_branch_from(lua_State *L) {
   const char *fn = "wagner.cont.branch_from";
   luaL_checktype(L, 1, LUA_TTABLE);
@@ -967,8 +971,11 @@ static int l_branch_from(lua_State *L) {
   const char *kind = lua_tostring(L, -1);
   wg_branch_kind bk = kind && strcmp(kind, "equilibria") == 0 ? WG_BRANCH_EQ : WG_BRANCH_LCO;
   lua_pop(L, 1);
-  int nx = (int)wg_optinteger(L, 1, "nx", 0, fn);
-  if (nx < 1) return wg_error(L, fn, "field 'nx' must be >= 1");
+  lua_Integer nxl = wg_optinteger(L, 1, "nx", 0, fn);
+  /* a bound before anything is sized from it (a file's nx = 22147483648 asked for 16 GB) */
+  if (nxl < 1 || nxl > WG_BRANCH_MAXNX)
+    return wg_error(L, fn, "field 'nx' must be in [1, %d], got %lld", WG_BRANCH_MAXNX, (long long)nxl);
+  int nx = (int)nxl;
   lua_getfield(L, 1, "param");
   const char *param = lua_tostring(L, -1);
   if (param == NULL) return wg_error(L, fn, "field 'param' is required");

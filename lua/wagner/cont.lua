@@ -188,6 +188,7 @@ local function from_csv(text, path, fn)
   for l in text:gmatch("[^\n]+") do lines[#lines + 1] = l end
   local kind, param = (lines[1] or ""):match("^# wagner%.Branch/1 kind=(%S+) param=(%S+)")
   if not kind then error(fn .. ": '" .. path .. "' is not a CSV written by Branch:csv", 3) end
+  if not lines[2] then error(fn .. ": '" .. path .. "' has no column header after its first line (cut short?)", 3) end
   local hdr = {}
   for c in lines[2]:gmatch("[^,]+") do hdr[#hdr + 1] = c end
   local col = {}
@@ -234,23 +235,40 @@ end
 function M.load(path)
   local fn = "wagner.cont.load"
   local text = files.read(path, fn)
-  if text:sub(1, 1) == "#" then return core.cont.branch_from(from_csv(text, path, fn)) end
+  -- the branch built from the file's table; its complaints name this function and the file
+  local function build(t)
+    local ok, b = pcall(core.cont.branch_from, t)
+    if ok then return b end
+    error((tostring(b):gsub("^wagner%.cont%.branch_from: ", fn .. ": '" .. path .. "': ")), 3)
+  end
+  if text:sub(1, 1) == "#" then return build(from_csv(text, path, fn)) end
   local ok, t = pcall(json.decode, text)
   if not ok or type(t) ~= "table" or t.format ~= "wagner.Branch/1" then
     error(fn .. ": '" .. path .. "' is not a saved wagner.Branch", 2)
   end
-  return core.cont.branch_from(t)
+  return build(t)
 end
 
 --- Branch:table([states]) -> a readable table of the branch (also what print shows with
 -- Branch:summary()).
 function Branch.summary(b, states)
+  local fn = "Branch:summary"
   local info = b:info()
   local names = b:names()
   states = states or { names[1], names[2] }
+  if type(states) ~= "table" then
+    error(string.format("%s: bad argument #1 (a list of state names expected, got %s)", fn, type(states)), 2)
+  end
+  for i, s in ipairs(states) do
+    if type(s) ~= "string" and math.type(s) ~= "integer" then
+      error(string.format("%s: bad argument #1: entry %d must be a state name or number, got %s", fn, i, type(s)), 2)
+    end
+  end
+  -- names from a file may hold any byte: shown with their zeros escaped
+  local function label(s) return (tostring(s):gsub("%z", "\\0")) end
   local lines = { tostring(b) }
-  local hdr = string.format("%5s %3s %12s %10s %8s", "point", "", info.param, "T", "stable")
-  for _, s in ipairs(states) do hdr = hdr .. string.format(" %12s", "amp " .. s) end
+  local hdr = string.format("%5s %3s %12s %10s %8s", "point", "", label(info.param), "T", "stable")
+  for _, s in ipairs(states) do hdr = hdr .. string.format(" %12s", "amp " .. label(s)) end
   lines[#lines + 1] = hdr
   for _, p in ipairs(b:points()) do
     local l = string.format("%5d %3s %12.6g %10.6g %8s", p.index, p.label, p.p, p.T, tostring(p.stable))

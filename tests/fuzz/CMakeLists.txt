@@ -2,7 +2,7 @@
 # -DWG_FUZZ=ON in a build folder of its own, with clang and the sanitizers:
 #   CC=clang cmake -S . -B build-fuzz -DWG_FUZZ=ON -DWG_SANITIZE=ON -DWG_BUILD_TESTS=OFF
 #   cmake --build build-fuzz --target wg_fuzz
-# The engine (wagner_core, wagner_bind) gets -fsanitize=fuzzer-no-link on top of the
+# The engine (wagner_objects, the objects of wagner_core; wagner_bind) gets -fsanitize=fuzzer-no-link on top of the
 # AddressSanitizer + UBSan flags of WG_SANITIZE; each harness links -fsanitize=fuzzer.
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "WG_FUZZ needs clang (libFuzzer): configure with CC=clang, got ${CMAKE_C_COMPILER_ID}")
@@ -14,7 +14,7 @@ endif()
 set(WG_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 # clang_compat.h: the CMPLX that glibc gives GCC only
 set(WG_FUZZ_COMPAT -include "${CMAKE_CURRENT_SOURCE_DIR}/clang_compat.h")
-target_compile_options(wagner_core PRIVATE -fsanitize=fuzzer-no-link ${WG_FUZZ_COMPAT})
+target_compile_options(wagner_objects PRIVATE -fsanitize=fuzzer-no-link ${WG_FUZZ_COMPAT}) # the objects of libwagner.a
 target_compile_options(wagner_bind PRIVATE -fsanitize=fuzzer-no-link ${WG_FUZZ_COMPAT})
 
 add_library(wg_fuzz_common STATIC fuzz_common.c)

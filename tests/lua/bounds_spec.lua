@@ -54,4 +54,43 @@ describe("bounded work", function()
     for _ = 1, 998 do c.a = {}; c = c.a end
     assert.equal(999 * 2 + 998 * 4, #wg.json.encode(t))
   end)
+
+  it("wagner.cont.load bounds what a file can ask for and names itself and the file", function()
+    local function load(text)
+      local p = os.tmpname()
+      local f = assert(io.open(p, "wb"))
+      f:write(text)
+      f:close()
+      local ok, r = pcall(wg.cont.load, p)
+      os.remove(p)
+      return ok, r, p
+    end
+    -- found by the branch_json fuzz harness: nx = 22147483648 asked for 16 GB
+    local ok, msg = load('{"format":"wagner.Branch/1","nx":22147483648,"param":"mu","points":[]}')
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.cont.load: '", 1, true), msg)
+    assert.truthy(msg:find("field 'nx' must be in [1, 100000], got 22147483648", 1, true), msg)
+    assert.is_nil(msg:find("branch_from", 1, true))
+    -- found by the branch_csv harness: a CSV cut after its first line
+    ok, msg = load("# wagner.Branch/1 kind=lco param=mu\n")
+    assert.is_false(ok)
+    assert.truthy(msg:find("wagner.cont.load: '.-' has no column header after its first line"), msg)
+  end)
+
+  it("Branch:summary shows state names holding zeros, and checks its argument", function()
+    -- a branch CSV whose one state is named "a<NUL>b" (found by the branch_csv harness)
+    local p = os.tmpname()
+    local f = assert(io.open(p, "wb"))
+    f:write("# wagner.Branch/1 kind=lco param=mu\n",
+            "index,label,mu,T,freq,stable,iters,ds,mu_err,x0_a\0b,max_a\0b,min_a\0b,mu1_re,mu1_im\n",
+            "1,EP,0.1,3.14,0.318,true,2,0,1e-12,0.3,0.3,-0.3,1,0\n")
+    f:close()
+    local b = wg.cont.load(p)
+    os.remove(p)
+    local text = b:summary()
+    assert.truthy(text:find("amp a\\0b", 1, true), text)
+    local ok, msg = pcall(b.summary, b, { {} })
+    assert.is_false(ok)
+    assert.truthy(msg:find("Branch:summary: bad argument #1: entry 1 must be a state name or number, got table", 1, true), msg)
+  end)
 end)
