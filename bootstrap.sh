@@ -46,7 +46,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWG_WERROR=$werror >/dev/
 cmake --build build -j"$jobs"
 
 if [ "$what" = quickstart ]; then
-  # the main analysis: the Lee airfoil's LCO branch by continuation (seed 000 Fig. 2)
+  # the main analysis: the Lee airfoil's LCO branch by continuation (Dimitriadis 2008 Fig. 2)
   exec ./build/wagner scripts/cont/lee_airfoil.lua
 fi
 

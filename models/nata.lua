@@ -3,7 +3,7 @@
 --
 --   [AG13]  A. Abdelkefi, M. Ghommem, "Model Reduction of Nonlinear Aeroelastic Systems
 --           Experiencing Hopf Bifurcation", J. Modeling, Simulation, Identification, and Control
---           1 (2013) 57-77 (seed 001): Eqs. 1-9 and Table 1; linear flutter (Hopf) at 9.12 m/s;
+--           1 (2013) 57-77: Eqs. 1-9 and Table 1; linear flutter (Hopf) at 9.12 m/s;
 --   [SKT00] T. W. Strganac, J. Ko, D. E. Thompson, "Identification and Control of Limit Cycle
 --           Oscillations in Aeroelastic Systems", J. Guidance, Control, and Dynamics 23(6) (2000)
 --           1127-1133, and J. Ko, T. W. Strganac, A. J. Kurdila, "Stability and control of a
@@ -39,7 +39,7 @@ return {
   title = "Texas A&M Nonlinear Aeroelastic Test Apparatus (pitch-plunge wing), linearised",
   references = {
     AG13 = "A. Abdelkefi, M. Ghommem, Model Reduction of Nonlinear Aeroelastic Systems "
-        .. "Experiencing Hopf Bifurcation, JMSIC 1 (2013) 57-77 (seed 001)",
+        .. "Experiencing Hopf Bifurcation, JMSIC 1 (2013) 57-77",
     SKT00 = "T. W. Strganac, J. Ko, D. E. Thompson, Identification and Control of Limit Cycle "
          .. "Oscillations in Aeroelastic Systems, JGCD 23(6) (2000) 1127-1133",
     KSK98 = "J. Ko, T. W. Strganac, A. J. Kurdila, Stability and Control of a Structurally "

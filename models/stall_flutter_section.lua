@@ -1,4 +1,4 @@
--- A pitch-plunge section in stall-limited flutter for the recursive RBF ROM workflow of seed 002
+-- A pitch-plunge section in stall-limited flutter for the recursive RBF ROM workflow of Zhang et al. 2012
 -- (Zhang, Wang, Ye & Quan, AIAA J. 50(5), 2012). The structure is the seed's first test case
 -- (Sec. IV.B, from Thomas, Dowell & Hall: a = -0.6, x_alpha = 0.25, r_alpha^2 = 0.75,
 -- omega_h/omega_alpha = 0.5, mu = 75); the aerodynamics is not the seed's transonic Euler
@@ -9,7 +9,7 @@
 -- U* = V / (b omega_alpha); the seed's V* = U* / sqrt(mu).
 -- The choice of case is Wagner's (docs/methods/rbf-roms.md), not a published configuration.
 return {
-  source = "structure: W. Zhang et al., AIAA J. 50(5) (2012) Sec. IV.B (seed 002), after " ..
+  source = "structure: W. Zhang et al., AIAA J. 50(5) (2012) Sec. IV.B (Zhang et al. 2012), after " ..
            "J. P. Thomas, E. H. Dowell, K. C. Hall, AIAA J. 40(4) (2002); aerodynamics: " ..
            "J. G. Leishman, T. S. Beddoes, J. AHS 34(3) (1989), NACA 0012 constants at M = 0.3",
   section = { mu = 75, a = -0.6, x_alpha = 0.25, r_alpha = 0.86602540378443865 --[[ sqrt(0.75) ]], omega_ratio = 0.5,

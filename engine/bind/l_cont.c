@@ -269,7 +269,7 @@ static wg_status do_inc(lua_State *L, wg_system *s, const wg_cont_opts *o, void 
 }
 
 /* wagner.cont.inc(sys, {x0 =, T =}, {param =, m =, r =, ds =, natural =, ...}) -> Branch:
- * incremental numerical continuation (seed 000 Sec. III) from an orbit */
+ * incremental numerical continuation (Dimitriadis 2008 Sec. III) from an orbit */
 static int l_inc(lua_State *L) {
   const char *fn = "wagner.cont.inc";
   wg_system *s = wg_checksystem(L, 1, fn);

@@ -235,7 +235,7 @@ static int l_amplitude(lua_State *L) {
     wg_checkoptions(L, 3, fn, allowed);
     order = (int)wg_optinteger(L, 3, "order", 3, fn);
     if (order != 3 && order != 5)
-      return wg_argerr(L, fn, 3, "order must be 3 (the cubic normal form, seed 001 Eqs. 18-21) "
+      return wg_argerr(L, fn, 3, "order must be 3 (the cubic normal form, Abdelkefi & Ghommem 2013 Eqs. 18-21) "
                        "or 5 (to fifth order), got %d", order);
     lua_getfield(L, 3, "system");
     if (!lua_isnil(L, -1)) {

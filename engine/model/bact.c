@@ -8,7 +8,7 @@
 #include <string.h>
 
 void wg_bact_defaults(wg_bact_params *p) {
-  /* Seed 004 (Looye 1998): K_theta = 3000 ft lbf/rad, S = 3.556 ft^2, c = 1.333 ft,
+  /* Looye (1998): K_theta = 3000 ft lbf/rad, S = 3.556 ft^2, c = 1.333 ft,
    * CM_alpha = 1.490. The rest: models/bact.lua, which records where each value comes from. */
   memset(p, 0, sizeof *p);
   p->m = 6.08 * WG_SLUG;

@@ -9,7 +9,7 @@
 
 void wg_nata_defaults(wg_nata_params *p) {
   memset(p, 0, sizeof *p);
-  /* Seed 001, Table 1 (Abdelkefi & Ghommem 2013) */
+  /* Abdelkefi & Ghommem 2013, Table 1 (Abdelkefi & Ghommem 2013) */
   p->b = 0.135;
   p->a = -0.6847;
   p->m_W = 2.049;

@@ -1,7 +1,7 @@
 /* Fixed-step methods: NEWMARK (Newmark-beta with Newton), HLMS (explicit second-order Adams,
- * seed 002 Eq. 7) and HLMS_PC (the hybrid linear multistep scheme of seed 002 Eq. 10).
+ * Zhang et al. 2012 Eq. 7) and HLMS_PC (the hybrid linear multistep scheme of Zhang et al. 2012 Eq. 10).
  *
- * ---- Reading of seed 002 (Zhang et al., lines ~270-370 of the extraction) ------------------
+ * ---- Reading of Zhang et al. 2012 (Zhang et al., lines ~270-370 of the extraction) ------------------
  * The structural equations in state-space form are  x' = f(x, t) = A x + B Q(x, t)  (Eq. 6),
  * A the linear structural part, B Q the aerodynamic load. With dt the time step:
  *   Eq. 7 (explicit AB2)  x_{n+1} = x_n + dt/2 (3 f_n - f_{n-1})

@@ -1,4 +1,4 @@
-/* The recursive (NARX) RBF network of seed 002 Eq. (4) and its use as a load solver.
+/* The recursive (NARX) RBF network of Zhang et al. 2012 Eq. (4) and its use as a load solver.
  * See wagner/rom.h. */
 #include <math.h>
 #include <stdlib.h>

@@ -1,5 +1,5 @@
 --- wagner.delay_rom: time-delay self-excited oscillator ROMs identified from a Hopf normal form
--- (seed 001, Abdelkefi & Ghommem 2013, Sec. 4, Eqs. 22-39, Tables 2-5; the derivation is in
+-- (Abdelkefi & Ghommem 2013, Sec. 4, Eqs. 22-39, Tables 2-5; the derivation is in
 -- docs/methods/delay-roms.md). Its functions are copied into wagner.nform (lua/wagner/init.lua).
 --
 -- The oscillators, with dU = U - U_f, mu = mu1 dU, delta = delta1 dU, Omega = omega_f (1 + delta)

@@ -46,7 +46,7 @@ wagner.RFA = core.RFA
 wagner.nl = {}                   -- element constructors (core.nl and the helpers below)
 for k, v in pairs(core.nl) do wagner.nl[k] = v end
 
---- wagner.nl.nata_stall{params = , c_s = , name = }: the stall part of the NATA loads (seed 001
+--- wagner.nl.nata_stall{params = , c_s = , name = }: the stall part of the NATA loads (Abdelkefi & Ghommem 2013
 -- Eqs. 2-4), L = rho U^2 b s c_la (a_eff - c_s a_eff^3), M = rho U^2 b^2 s c_ma (a_eff - c_s
 -- a_eff^3), a_eff = alpha + h'/U + (1/2 - a) b alpha'/U. The linear part is the NATA model's
 -- own; the element adds the cubic one, as the generalized force (-L_nl, M_nl) on (h, alpha).

@@ -722,7 +722,7 @@ end
 
 --- rom.workflow{section =, loads =, train = {sub =, sup =}, network = {m =, n =, ...},
 --   select_vstars =, sweep_vstars =, sweep = {steps =, alpha0 =, t_skip =}} -> result
--- Seed 002 Fig. 3 in one call: the full-order sweep, the self-excited training signal, the
+-- Zhang et al. 2012 Fig. 3 in one call: the full-order sweep, the self-excited training signal, the
 -- network trained and selected on the closed-loop LCOs at select_vstars (whose full-order LCOs
 -- count as training cost), and the ROM sweep. result = {full = rows, rom = rows, net =,
 -- report =, records =, full_seconds =, train_seconds =, rom_seconds =, max_amp_error =,

@@ -1,4 +1,4 @@
--- Benchmark: time integration of the Lee airfoil with cubic pitch stiffness (seed 000 Sec. V,
+-- Benchmark: time integration of the Lee airfoil with cubic pitch stiffness (Dimitriadis 2008 Sec. V,
 -- beta_alpha = 80) at U*/U*_L = 1.6 for 200 nondimensional periods, Wagner against SciPy.
 --
 --   wagner scripts/bench/lee_sim.lua [--json] [--quick]

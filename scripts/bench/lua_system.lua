@@ -5,7 +5,7 @@
 --
 -- The equations are those of scripts/bench/lee_sim.lua: the 8-state Lee airfoil (Wagner
 -- aerodynamics, Jones' two lags) with the cubic pitch force -k3 alpha^3, k3 = 80 K_alpha
--- (seed 000 Sec. V, beta_alpha = 80), at U*/U*_L = 1.6, from alpha = 0.1 rad.
+-- (Dimitriadis 2008 Sec. V, beta_alpha = 80), at U*/U*_L = 1.6, from alpha = 0.1 rad.
 --   C:   wagner.system(sec, {U =, elements = {wagner.nl.cubic{dof = "alpha", k3 = 80,
 --        relative = true}}}), the composed system (vector field in C).
 --   Lua: wagner.system{nx = 8, f = ...} with f(t, x) = A x + g (-k3 x[2]^3), A = sec:A(U),

@@ -1,4 +1,4 @@
--- Benchmark: the cost accounting of seed 002 Table 1 (Zhang et al., AIAA J. 50(5), 2012) for the
+-- Benchmark: the cost accounting of Zhang et al. 2012 Table 1 (Zhang et al., AIAA J. 50(5), 2012) for the
 -- recursive RBF ROM workflow on the stall-flutter section of models/stall_flutter_section.lua:
 -- the full-order LCO sweep against training (the self-excited signal, the model selection runs
 -- and the network fit) plus the ROM sweep, all in this run.

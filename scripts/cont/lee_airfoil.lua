@@ -1,5 +1,5 @@
 -- The flagship analysis: the Lee et al. pitch-plunge airfoil with cubic pitch stiffness
--- beta_alpha = 80 (seed 000, Dimitriadis 2008, Sec. V, Fig. 2), by numerical continuation.
+-- beta_alpha = 80 (Dimitriadis 2008, Sec. V, Fig. 2), by numerical continuation.
 --
 --   wagner scripts/cont/lee_airfoil.lua [--json] [--csv DIR] [--umax R]
 --
@@ -11,7 +11,7 @@
 -- Prints the branch as a table (speed ratio, pitch amplitude in degrees, plunge amplitude,
 -- LCO frequency per unit of Lee's time U t / b, stability) and the special points. --csv DIR
 -- writes lee_branch.csv (every point, every state: Branch:csv) and lee_branch_plot.csv (the
--- columns of seed 000 Fig. 2: U/U_L, plunge, pitch in degrees, frequency, stable).
+-- columns of Dimitriadis 2008 Fig. 2: U/U_L, plunge, pitch in degrees, frequency, stable).
 -- JSON keys: U_L, hopf_U, hopf_omega, folds (list of U*/U*_L of the LP points), special (list
 -- of {type, ratio}), points, steps, newton_iterations, rhs_evals, seconds, max_ratio.
 --
@@ -36,7 +36,7 @@ local branch = wg.cont.lco(sys, hopf, { pmax = v.umax * UL })
 local seconds = wg.walltime() - t0
 local info = branch:info()
 
-print("Lee et al. pitch-plunge airfoil, cubic pitch stiffness beta_alpha = 80 (seed 000 Sec. V)")
+print("Lee et al. pitch-plunge airfoil, cubic pitch stiffness beta_alpha = 80 (Dimitriadis 2008 Sec. V)")
 print(string.format("linear flutter (p-method): U*_L = %.6f at omega/omega_alpha = %.6f",
                     UL, lin.flutter[1].omega))
 print(string.format("Hopf point (bordered Newton): U* = %.6f, omega = %.6f, first Lyapunov coefficient %s",
@@ -64,7 +64,7 @@ for _, sp in ipairs(branch:special()) do
   print(string.format("special point %-2s at U*/U*_L = %.5f (U* = %.5f), T = %.5f, pitch %.3f deg",
                       sp.label, ratio, sp.p, sp.T, math.deg(sp.absmax.alpha)))
 end
-print(string.format("published (seed 000): supercritical Hopf at U*_L = 6.29, folds at U*/U*_L = 2.35 and 1.85"))
+print(string.format("published (Dimitriadis 2008): supercritical Hopf at U*_L = 6.29, folds at U*/U*_L = 2.35 and 1.85"))
 if info.reason ~= "" then print("branch ended: " .. info.reason) end
 
 local path = cli.csv_path(opts, "lee_branch.csv")

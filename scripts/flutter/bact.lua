@@ -1,4 +1,4 @@
--- The BACT wind-tunnel model (seed 004, Looye 1998): torsional divergence and control reversal
+-- The BACT wind-tunnel model (Looye 1998): torsional divergence and control reversal
 -- dynamic pressures of the 2-DOF model with quasi-steady stability-derivative aerodynamics.
 --
 --   wagner scripts/flutter/bact.lua [--json]
@@ -17,8 +17,8 @@ local psf = data.published.psf_in_Pa
 
 print("BACT (Benchmark Active Controls Technology) section, quasi-steady derivatives")
 print(model)
-print(string.format("divergence dynamic pressure q_D = %.1f Pa = %.1f psf (seed 004: 20.34 kPa = 424.8 psf)", qD, qD / psf))
-print(string.format("control reversal dynamic pressure q_R = %.1f Pa (seed 004: 169 kPa)", qR))
+print(string.format("divergence dynamic pressure q_D = %.1f Pa = %.1f psf (Looye 1998: 20.34 kPa = 424.8 psf)", qD, qD / psf))
+print(string.format("control reversal dynamic pressure q_R = %.1f Pa (Looye 1998: 169 kPa)", qR))
 print("(q_R depends on CMAC_delta, which models/bact.lua reconstructs from the seed's printed q_R)")
 cli.finish(opts, { divergence_q = qD, divergence_q_psf = qD / psf, reversal_q = qR,
                    published_divergence_q = 20.34e3, published_reversal_q = 169e3 })

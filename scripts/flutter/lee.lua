@@ -1,4 +1,4 @@
--- The Lee et al. pitch-plunge airfoil (seed 000 Sec. V and appendix): linear flutter by the
+-- The Lee et al. pitch-plunge airfoil (Dimitriadis 2008 Sec. V and appendix): linear flutter by the
 -- p-method on the 8-state Wagner model, and by p-k and k with exact Theodorsen aerodynamics.
 --
 --   wagner scripts/flutter/lee.lua [--json] [--csv DIR] [--plot FILE]

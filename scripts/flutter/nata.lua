@@ -1,4 +1,4 @@
--- The NATA pitch-plunge apparatus (seed 001, Abdelkefi & Ghommem 2013), linearised: flutter by
+-- The NATA pitch-plunge apparatus (Abdelkefi & Ghommem 2013), linearised: flutter by
 -- the p-method on its quasi-steady state space.
 --
 --   wagner scripts/flutter/nata.lua [--json] [--csv DIR] [--plot FILE]   (--plot: V-g and V-f)

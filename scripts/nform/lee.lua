@@ -1,14 +1,14 @@
--- The Lee et al. pitch-plunge airfoil (seed 000: Dimitriadis 2008 Sec. V; Lee, Jiang & Wong
+-- The Lee et al. pitch-plunge airfoil (Dimitriadis 2008: Dimitriadis 2008 Sec. V; Lee, Jiang & Wong
 -- 1999), cubic pitch stiffness beta_alpha = 80, Wagner aerodynamics (8 states): the Hopf normal
 -- form at the flutter point U*_L and its LCO amplitudes against the shooting branch.
 --
 --   wagner scripts/nform/lee.lua [--json] [--csv DIR] [--umax R]
 --
 -- Prints the normal form (c1, l1, the quintic c2), the classification, a table of the cubic
--- (seed 001 Eqs. 18-21) and fifth-order normal-form amplitudes against shooting continuation
+-- (Abdelkefi & Ghommem 2013 Eqs. 18-21) and fifth-order normal-form amplitudes against shooting continuation
 -- at U*/U*_L = 1.0005 .. 1.05, and the special points of the shooting branch continued to
 -- U*/U*_L = R (default 2.6): the branch leaves the Hopf point stable (supercritical), folds at
--- 2.35 U*_L, runs back unstable to a second fold at 1.85 and is stable again (seed 000). --csv
+-- 2.35 U*_L, runs back unstable to a second fold at 1.85 and is stable again (Dimitriadis 2008). --csv
 -- DIR writes lee_nform_lco.csv (U, U/U_L, the three amplitudes of pitch and plunge, the periods,
 -- stability). The model is nondimensional (b = 1, omega_alpha = 1): U is U*, time omega_alpha t.
 -- JSON keys: U_f (U*_L of the Hopf point), omega_f, Ne_real, Ne_imag (c1 with |q| = 1), l1,
@@ -28,7 +28,7 @@ local sys = sec:system { U = 6.2851, elements = { wg.nl.cubic { dof = "alpha", k
 local h = wg.cont.hopf(sys, { param = "U", near = 6.2851 })
 local nf = wg.nform.hopf(sys, h)
 
-print("Lee et al. pitch-plunge airfoil, beta_alpha = 80, Wagner aerodynamics (seed 000 Sec. V)")
+print("Lee et al. pitch-plunge airfoil, beta_alpha = 80, Wagner aerodynamics (Dimitriadis 2008 Sec. V)")
 print(tostring(nf))
 print(string.format("  U*_L = %.6f, omega = %.6f (per omega_alpha t), T = %.5f", nf.p_c, nf.omega, nf.period))
 print(string.format("  c1 = N_e = %.6g %+.6gi (|q| = 1), l1 = %.6g: %s", nf.c1.re, nf.c1.im, nf.l1, nf.kind))
@@ -80,7 +80,7 @@ print(string.format("the normal form: %s at U*_L (l1 = %.4f), Re c2 %s 0 (%s); t
   .. "outside its reach", nf.kind, nf.l1, nf.c2 and nf.c2.re < 0 and "<" or ">=",
   nf.c2 and (nf.c2.re * nf.c1.re > 0 and "no fold in the quintic normal form either" or "a quintic fold") or "-",
   #folds > 0 and table.concat((function() local t = {} for i, f in ipairs(folds) do t[i] = string.format("%.3f", f) end return t end)(), ", ") or "none"))
-print("published (seed 000): supercritical Hopf at U*_L = 6.29, folds at U*/U*_L = 2.35 and 1.85")
+print("published (Dimitriadis 2008): supercritical Hopf at U*_L = 6.29, folds at U*/U*_L = 2.35 and 1.85")
 
 local csv = {}
 for i, r in ipairs(rows) do

@@ -1,15 +1,15 @@
--- NATA (seed 001, Abdelkefi & Ghommem 2013, Sec. 3): the Hopf normal form at flutter onset and
+-- NATA (Abdelkefi & Ghommem 2013, Sec. 3): the Hopf normal form at flutter onset and
 -- its LCO amplitudes against shooting continuation.
 --
 --   wagner scripts/nform/nata.lua [--json] [--csv DIR] [--k_alpha2 K] [--c_s C]
 --
--- Defaults: k_alpha2 = 10 N m/rad^3 (seed 001 case 1) and the stall coefficient c_s = 10.5 (the
+-- Defaults: k_alpha2 = 10 N m/rad^3 (Abdelkefi & Ghommem 2013 case 1) and the stall coefficient c_s = 10.5 (the
 -- seed does not print c_s; 6.456 < c_s < 10.847 reproduces its classification of the four
 -- springs: a choice to exercise the code, not a claim about the apparatus), rho = 1.225 kg/m^3.
 -- Prints the normal form, the classification of the seed's four springs at this c_s, the
 -- super/subcritical line in the (c_s, k_alpha2) plane and a table of normal-form and shooting
 -- amplitudes on the branch from the Hopf point up to its first fold, with the pitch amplitude
--- of the identified delayed-Duffing ROM (seed 001 Eq. 22) simulated by the DDE integrator
+-- of the identified delayed-Duffing ROM (Abdelkefi & Ghommem 2013 Eq. 22) simulated by the DDE integrator
 -- (supercritical cases), and the fifth-order normal-form amplitudes; --csv DIR writes them side
 -- by side as nata_nform_lco.csv. JSON keys: U_f (m/s), omega_f (rad/s),
 -- Ne_real, Ne_imag (seed Eq. 16's N_e = c1 with unit eigenvectors, 1/(s m^2)-like units of the
@@ -40,7 +40,7 @@ local nf, sys, h = nform(vals.k_alpha2, vals.c_s)
 local ck, cs = nform(1, 0).c1.re, nform(0, 1).c1.re
 local slope = ck / -cs
 
-print(string.format("NATA (seed 001), k_alpha2 = %g N m/rad^3, c_s = %g, rho = %g kg/m^3", vals.k_alpha2, vals.c_s, data.rho))
+print(string.format("NATA (Abdelkefi & Ghommem 2013), k_alpha2 = %g N m/rad^3, c_s = %g, rho = %g kg/m^3", vals.k_alpha2, vals.c_s, data.rho))
 print(tostring(nf))
 print(string.format("  U_f = %.6f m/s (published 9.12), omega_f = %.6f rad/s, T = %.6f s", nf.p_c, nf.omega, nf.period))
 print(string.format("  dlambda/dU = %.6f %+.6fi per m/s: seed Table 2 mu = 2 Re = %.4f (0.868), delta = Im/omega_f = %.5f (0.0238)",
@@ -48,7 +48,7 @@ print(string.format("  dlambda/dU = %.6f %+.6fi per m/s: seed Table 2 mu = 2 Re 
 print(string.format("  c1 = N_e = %.6g %+.6gi (|q| = 1), l1 = %.6g: %s", nf.c1.re, nf.c1.im, nf.l1, nf.kind))
 print(string.format("  |q|: h %.5g m, alpha %.5g rad per unit w", nf.q.abs.h, nf.q.abs.alpha))
 print(string.format("  Re c1 = %.5e k_alpha2 %+.5e c_s: supercritical below the line c_s = k_alpha2 / %.4f", ck, cs, 1 / slope))
-print(string.format("  seed 001's classification (10, 15, 30 super; 50.4 sub) holds for %.3f < c_s < %.3f", 30 * slope, 50.4 * slope))
+print(string.format("  Abdelkefi & Ghommem's (2013) classification (10, 15, 30 super; 50.4 sub) holds for %.3f < c_s < %.3f", 30 * slope, 50.4 * slope))
 local kinds = {}
 for _, k in ipairs { 10, 15, 30, 50.4 } do
   local n = nform(k, vals.c_s)
@@ -56,7 +56,7 @@ for _, k in ipairs { 10, 15, 30, 50.4 } do
 end
 print("  at this c_s: " .. table.concat(kinds, ", "))
 
--- the delayed-Duffing ROM (seed 001 Eq. 22) identified from the normal form, on its first
+-- the delayed-Duffing ROM (Abdelkefi & Ghommem 2013 Eq. 22) identified from the normal form, on its first
 -- branch of tau (wagner.nform.delay_rom; docs/methods/delay-roms.md)
 local rom
 if nf.kind == "supercritical" then
@@ -64,7 +64,7 @@ if nf.kind == "supercritical" then
     if id.feasible then rom = id break end
   end
   if rom then
-    print(string.format("delayed-Duffing ROM (seed 001 Eq. 22): tau = %.5f s, Gamma = %.6g", rom.tau, rom.Gamma))
+    print(string.format("delayed-Duffing ROM (Abdelkefi & Ghommem 2013 Eq. 22): tau = %.5f s, Gamma = %.6g", rom.tau, rom.Gamma))
   end
 end
 
@@ -79,7 +79,7 @@ if nf.kind ~= "degenerate" then
   print("")
   print(string.format("%9s %11s %11s %11s %11s %9s %9s %9s %9s %10s %10s", "U/U_f", "alpha_nf", "alpha_shoot",
     "h_nf", "h_shoot", "err_alpha", "err_h", "err5_alph", "err5_h", "T_nf", "T_shoot"))
-  print("  (err: the cubic normal form, seed 001 Eqs. 18-21; err5: to fifth order, docs/methods/normal-forms.md)")
+  print("  (err: the cubic normal form, Abdelkefi & Ghommem 2013 Eqs. 18-21; err5: to fifth order, docs/methods/normal-forms.md)")
   -- the sheet the normal form describes: from the Hopf point to the first fold
   for _, sp in ipairs(b:points()) do
     if sp.label == "LP" then break end

@@ -1,4 +1,4 @@
--- The workflow of seed 002 Fig. 3 (Zhang, Wang, Ye & Quan, AIAA J. 50(5), 2012) on a
+-- The workflow of Zhang et al. 2012 Fig. 3 (Zhang, Wang, Ye & Quan, AIAA J. 50(5), 2012) on a
 -- pitch-plunge section in stall flutter (models/stall_flutter_section.lua): train a recursive
 -- RBF network on the self-excited responses of the full-order model (the structure coupled with
 -- the Leishman-Beddoes dynamic-stall model), couple it with the structure by the hybrid

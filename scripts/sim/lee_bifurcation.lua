@@ -1,10 +1,10 @@
 -- The brute-force bifurcation diagram of the Lee et al. pitch-plunge airfoil with cubic pitch
--- stiffness beta_alpha = 80 (seed 000, Dimitriadis 2008, Sec. V, Fig. 1): LCO amplitudes and
+-- stiffness beta_alpha = 80 (Dimitriadis 2008, Sec. V, Fig. 1): LCO amplitudes and
 -- frequency against U*/U*_L by time integration at each speed.
 --
 --   wagner scripts/sim/lee_bifurcation.lua [--quick] [--json] [--csv DIR] [--plot FILE]
 --
--- Published (seed 000): a supercritical Hopf bifurcation at U*_L = 6.29 (6.2851, Lee et al.
+-- Published (Dimitriadis 2008): a supercritical Hopf bifurcation at U*_L = 6.29 (6.2851, Lee et al.
 -- 1999); the LCO branch folds at U*/U*_L = 2.35 and, as an upper branch, back at 1.85 (by
 -- continuation), so between 1.85 and 2.35 two stable LCOs coexist and the jump seen in numerical
 -- integration near U*/U*_L = 2 depends on the initial conditions. The LCO frequency drops from
@@ -18,7 +18,7 @@
 --             falls back (the hysteresis loop);
 --   large     mode = "fixed", up, every point from alpha = 0.5 (the second sweep of the
 --             brief: a large start);
---   small     mode = "fixed", up, every point from alpha = 0.01: Lee's and seed 000 Fig. 1's way
+--   small     mode = "fixed", up, every point from alpha = 0.01: Lee's and Dimitriadis 2008 Fig. 1's way
 --             of integrating; in the bistable range a small start grows onto the upper branch,
 --             so this sweep jumps near U*/U*_L = 2 as in Fig. 1.
 -- Speeds: U*/U*_L = 1.0 .. 2.6 in steps of 0.05 (33 points; at 1.0 the response decays, slowly,
@@ -135,7 +135,7 @@ end
 
 -- the table
 print("Lee et al. pitch-plunge airfoil, cubic pitch stiffness beta_alpha = 80: brute-force bifurcation")
-print(string.format("diagram (seed 000 Fig. 1). U*_L = %.5f (p-method); each point dop853 over omega_alpha t = 0 .. %g,", UL, T))
+print(string.format("diagram (Dimitriadis 2008 Fig. 1). U*_L = %.5f (p-method); each point dop853 over omega_alpha t = 0 .. %g,", UL, T))
 print(string.format("output every 0.05; %d speeds, 3 sweeps (%d integrations, %.1f s)", #values,
   #cont.rows + #sweeps[2].d.rows + #sweeps[3].d.rows, seconds))
 print("continue: from alpha = 0.01, each point from the last (up, then down); large / small: every point")
@@ -169,7 +169,7 @@ say("continue sweep, up: jumps", J, " - published fold 2.35")
 say("continue sweep, down: falls back", F, " - published fold 1.85")
 if J and F then print(string.format("hysteresis width %.3f in U*/U*_L (published 2.35 - 1.85 = 0.5)", J.mid - F.mid)) end
 say("fixed from alpha = 0.5: jumps", JL)
-say("fixed from alpha = 0.01: jumps", JS, " - seed 000 Fig. 1: near 2")
+say("fixed from alpha = 0.01: jumps", JS, " - Dimitriadis 2008 Fig. 1: near 2")
 if J then
   print(string.format("LCO frequency across the up-jump: %.4f -> %.4f per unit of U t / b", freq_lee(J.before) or 0 / 0,
     freq_lee(J.after) or 0 / 0))
@@ -177,7 +177,7 @@ end
 if lower2 and upper2 then
   print(string.format("two LCOs at U*/U*_L = %.3f: pitch %.2f / %.2f deg, frequency %.4f / %.4f per unit of U t / b",
     ratio(lower2), math.deg(lower2.amp.alpha), math.deg(upper2.amp.alpha), freq_lee(lower2), freq_lee(upper2)))
-  print("(seed 000 Fig. 2c: about 0.06 before the jump and 0.045 after)")
+  print("(Dimitriadis 2008 Fig. 2c: about 0.06 before the jump and 0.045 after)")
 end
 
 -- CSV

@@ -1,5 +1,5 @@
 -- Phase portraits of the Lee et al. pitch-plunge airfoil with cubic pitch stiffness
--- beta_alpha = 80 (seed 000, Dimitriadis 2008, Sec. V): at one speed ratio U*/U*_L, the converged
+-- beta_alpha = 80 (Dimitriadis 2008, Sec. V): at one speed ratio U*/U*_L, the converged
 -- LCO (the last cycles of the run) in the (alpha, alpha') and (h, h') planes, and the Poincare
 -- section alpha' = 0, alpha' decreasing (the pitch maxima) of the whole run, whose points walk
 -- from the initial condition onto the LCO's single fixed point.
@@ -127,7 +127,7 @@ if opts.csv then
   write("lee_poincare.csv", "n,t,alpha,h,h_dot", pts)
 end
 
-print("Lee et al. pitch-plunge airfoil, cubic pitch stiffness beta_alpha = 80 (seed 000 Sec. V)")
+print("Lee et al. pitch-plunge airfoil, cubic pitch stiffness beta_alpha = 80 (Dimitriadis 2008 Sec. V)")
 print(string.format("U*_L = %.5f; U*/U*_L = %.4g (U* = %.5f); alpha(0) = %.4g rad from rest; %s, omega_alpha t = 0 .. %g",
   UL, v.ratio, U, v.alpha0, v.method, v.t))
 print("")

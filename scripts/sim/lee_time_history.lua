@@ -1,4 +1,4 @@
--- The Lee et al. pitch-plunge airfoil with cubic pitch stiffness beta_alpha = 80 (seed 000,
+-- The Lee et al. pitch-plunge airfoil with cubic pitch stiffness beta_alpha = 80 (Dimitriadis 2008,
 -- Dimitriadis 2008, Sec. V, Figs. 1-2): one time history at a speed ratio U*/U*_L, and its LCO.
 --
 --   wagner scripts/sim/lee_time_history.lua [--ratio R] [--alpha0 A] [--t T] [--method M]
@@ -6,7 +6,7 @@
 --
 -- The model is nondimensional (b = 1, omega_alpha = 1): time is omega_alpha t, speeds are
 -- U* = V/(b omega_alpha). Lee's time is tau = U t / b = U* times ours, so a period P in our time
--- is P U* in Lee's, and the LCO frequency per unit of Lee's time (the axis of seed 000 Fig. 1c
+-- is P U* in Lee's, and the LCO frequency per unit of Lee's time (the axis of Dimitriadis 2008 Fig. 1c
 -- and 2c) is 2 pi / (P U*). U*_L is the linear flutter speed, by the p-method on the linear
 -- model (6.2851, Lee et al. 1999).
 --
@@ -75,7 +75,7 @@ local summary = {
   h_amplitude = r.amp.h, h_max = r.max.h, points = #tr, seconds = seconds,
 }
 
-print("Lee et al. pitch-plunge airfoil, cubic pitch stiffness beta_alpha = 80 (seed 000 Sec. V)")
+print("Lee et al. pitch-plunge airfoil, cubic pitch stiffness beta_alpha = 80 (Dimitriadis 2008 Sec. V)")
 print(string.format("U*_L = %.5f (p-method, linear model); U*/U*_L = %.4g, U* = %.5f", UL, v.ratio, U))
 print(string.format("alpha(0) = %.4g rad from rest, %s over omega_alpha t = 0 .. %g, output every %g (%d points, %.2f s)",
   v.alpha0, v.method, v.t, v.dt, #tr, seconds))
@@ -85,7 +85,7 @@ print("")
 print("response: " .. r.kind .. ((r.kind ~= "lco" and r.reason) and (" (" .. r.reason .. ")") or ""))
 if period then
   print(string.format("period          %10.5f in omega_alpha t   %10.4f in U t / b", period, period * U))
-  print(string.format("frequency       %10.5f omega/omega_alpha  %10.5f rad per unit of U t / b (seed 000 Fig. 1c, 2c)",
+  print(string.format("frequency       %10.5f omega/omega_alpha  %10.5f rad per unit of U t / b (Dimitriadis 2008 Fig. 1c, 2c)",
     summary.omega, summary.frequency_lee))
 end
 print(string.format("pitch amplitude %10.5f rad             %10.3f deg", r.amp.alpha, math.deg(r.amp.alpha)))

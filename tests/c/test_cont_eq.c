@@ -16,8 +16,8 @@
  *     to 1e-4 relative, omega = the p-method flutter frequency 0.528225 omega_alpha printed by
  *     scripts/flutter/lee.lua (0.52822536621811 from --json) to 1e-4 relative; equilibrium
  *     continuation U* = 2 .. 8 meets exactly one HB there. l1 < 0: the hardening cubic gives
- *     the stable LCOs of seed 000 (a sign check only).
- *  4. NATA (Abdelkefi & Ghommem 2013, seed 001) with its cubic pitch spring k_alpha2 =
+ *     the stable LCOs of Dimitriadis 2008 (a sign check only).
+ *  4. NATA (Abdelkefi & Ghommem 2013) with its cubic pitch spring k_alpha2 =
  *     667.685 N m/rad^3: HB of the zero equilibrium at the published 9.12 m/s (+-0.005: the
  *     two-decimal figure) at rho = 1.225.
  *  5. bad inputs and non-convergence: statuses and messages. */

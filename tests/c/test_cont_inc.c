@@ -1,4 +1,4 @@
-/* Incremental numerical continuation (engine/cont/inc.c, seed 000 Sec. III) against
+/* Incremental numerical continuation (engine/cont/inc.c, Dimitriadis 2008 Sec. III) against
  * independent answers.
  *
  *  1. The Hopf normal form in polar form r' = g(r^2) r, theta' = w + b r^2, with
@@ -15,7 +15,7 @@
  *     mu = -1/4): pseudo-arclength INC goes round it from the stable outer branch to the
  *     unstable inner one, marks LP near mu = -1/4 and the change of stability there, and lands
  *     on mu = -0.16 at rho = 0.2.
- *  3. The Lee airfoil (seed 000 Sec. V) with cubic pitch stiffness beta = 80: the LCO at
+ *  3. The Lee airfoil (Dimitriadis 2008 Sec. V) with cubic pitch stiffness beta = 80: the LCO at
  *     U / U_L = 1.2 obtained by integrating to convergence (DOP853 with a Poincare section),
  *     INC to 1.6 U_L against a converged integration there (LCO extraction of lco.h): the
  *     relative error of the pitch amplitude and of the period falls as m grows (the trend of
@@ -432,7 +432,7 @@ static void test_lee(void) {
   }
   double UL = 0.5 * (lo + hi);
   fprintf(stderr, "  Lee airfoil, beta = 80: U*_L = %.6f\n", UL);
-  WG_CHECK_NEAR(UL, 6.285, 0.01); /* seed 000 Sec. V / DESIGN.md */
+  WG_CHECK_NEAR(UL, 6.285, 0.01); /* Dimitriadis 2008 Sec. V / DESIGN.md */
   double x[8] = {0.0, 0.1, 0, 0, 0, 0, 0, 0}, T0 = 0, amp0 = 0, T1 = 0, amp1 = 0;
   int ok = lee_settle(s, 1.2 * UL, x, 4000.0, &T0, &amp0);
   double x1[8];

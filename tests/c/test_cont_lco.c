@@ -1,7 +1,7 @@
-/* Limit cycles by shooting and their continuation (engine/cont/shoot.c, seed 000 Sec. II),
+/* Limit cycles by shooting and their continuation (engine/cont/shoot.c, Dimitriadis 2008 Sec. II),
  * against analytic values: Hopf normal forms (radius, period, Floquet multipliers, fold),
  * the Rossler period doubling, the variational Jacobian against finite differences of the
- * flow map, the Jacobian options, error and stop cases, and the Lee airfoil branch of seed 000
+ * flow map, the Jacobian options, error and stop cases, and the Lee airfoil branch of Dimitriadis 2008
  * Sec. V (folds at U/U_L = 2.35 and 1.85) with a timing printed to stderr. */
 #include <complex.h>
 #include <math.h>
@@ -634,7 +634,7 @@ static void test_pitchfork(void) {
   wg_system_free(s);
 }
 
-/* ---- 6. the Lee airfoil (seed 000 Sec. V): cubic pitch stiffness beta = 80 ------------- */
+/* ---- 6. the Lee airfoil (Dimitriadis 2008 Sec. V): cubic pitch stiffness beta = 80 ------------- */
 
 /* The critical pair at U of the linearisation about x = 0: lambda (Im > 0, largest real part)
  * and its eigenvector. */
@@ -658,7 +658,7 @@ static double complex lee_crit(wg_system *s, int ip, double U, double complex *v
   return lam;
 }
 
-/* The Lee airfoil system of seed 000 Sec. V and its Hopf point (flutter speed by a secant on
+/* The Lee airfoil system of Dimitriadis 2008 Sec. V and its Hopf point (flutter speed by a secant on
  * Re lambda(U) = 0, the critical eigenvector with |v| = 1, vr . vi = 0). */
 typedef struct lee_case {
   wg_model *m;
@@ -745,7 +745,7 @@ static void test_lee(void) {
   wg_system *s = Lc.s;
   int ip = Lc.ip;
   double UL = Lc.UL;
-  fprintf(stderr, "  Lee: U*_L = %.6f (seed 000: 6.2851), omega = %.6f\n", UL, Lc.h.omega);
+  fprintf(stderr, "  Lee: U*_L = %.6f (Dimitriadis 2008: 6.2851), omega = %.6f\n", UL, Lc.h.omega);
   WG_CHECK_NEAR(UL, 6.2851, 1e-3);
   wg_hopf h = Lc.h;
   wg_cont_opts o;
@@ -777,7 +777,7 @@ static void test_lee(void) {
       }
     WG_CHECK_INT(b->label[b->n - 1], WG_LB_EP);
     WG_CHECK_NEAR(b->p[b->n - 1], 2.6 * UL, 1e-8);
-    /* the stability along the branch (seed 000 Fig. 2): stable to the first fold, unstable
+    /* the stability along the branch (Dimitriadis 2008 Fig. 2): stable to the first fold, unstable
      * between the folds, stable after the second */
     int seg = 0, bad = 0;
     for (long k = 1; k < b->n; k++) {

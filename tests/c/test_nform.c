@@ -27,7 +27,7 @@
  *         c1 = 2 (a + i b) + s / (2 g) + s / (4 (g + 2 i w))
  *     (the averaging of z = R^2/(2g) + (R^2/2) Re(e^{2 i w t}/(g + 2 i w)) over the cycle
  *     gives the same real part).
- *  4. The Lee et al. airfoil (seed 000; 8 states, Wagner aerodynamics, cubic pitch spring 80
+ *  4. The Lee et al. airfoil (Dimitriadis 2008; 8 states, Wagner aerodynamics, cubic pitch spring 80
  *     times the linear one): l1 against the value -0.565654 that equil.c printed with its
  *     former second-order differences (a different stencil: 1e-4), dlambda/dU* against central
  *     differences of the critical eigenvalue of J(U*) (independent: eigenvalues only), kind

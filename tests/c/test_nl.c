@@ -310,7 +310,7 @@ static void test_freeplay(void) {
   e->K = 3.0, e->delta = 0.2, e->u0 = 0.05, e->k_lin = 0.5;
   WG_CHECK_STATUS(wg_nl_check(e, &err), WG_OK);
   WG_CHECK_INT(wg_nl_nsw(e), 2);
-  /* seed 000 Eq. 54 with the offset: above, inside, below the gap */
+  /* Dimitriadis 2008 Eq. 54 with the offset: above, inside, below the gap */
   WG_CHECK_NEAR(evF(e, 0.6, 0, 0, NULL, 1, 1), 3.0 * (0.6 - 0.05 - 0.2) - 0.5 * 0.6, 1e-15);
   WG_CHECK_NEAR(evF(e, 0.1, 0, 0, NULL, 1, 1), -0.5 * 0.1, 1e-15);
   WG_CHECK_NEAR(evF(e, -0.4, 0, 0, NULL, 1, 1), 3.0 * (-0.4 - 0.05 + 0.2) + 0.5 * 0.4, 1e-15);

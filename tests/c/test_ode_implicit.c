@@ -13,7 +13,7 @@
  *  - Newton with the chain-rule Jacobian solves a linear step in one iteration: on a linear
  *    system with two-way coupling between eta and z, every step costs exactly 2 f evaluations
  *    (the correction and the convergence check), which a wrong Jacobian block would break;
- *  - HLMS and HLMS_PC against a direct evaluation of seed 002 Eq. (7) and Eq. (10) (Heun
+ *  - HLMS and HLMS_PC against a direct evaluation of Zhang et al. 2012 Eq. (7) and Eq. (10) (Heun
  *    first step) on a forced linear system with Alin = A, so the load r is the forcing;
  *  - CVODE BDF and Adams on a 4x4 linear system x' = Q B Q^T x (B two damped rotations, Q a
  *    rotation) against Q exp(B t) Q^T x0 in closed form; a stiff system with eigenvalues -1
@@ -322,7 +322,7 @@ static void test_fixed_dense_truncate(wg_ode_method m, int nx, const char *label
   wg_system_free(s);
 }
 
-/* ---- HLMS / HLMS_PC against seed 002 Eq. (7) and Eq. (10) evaluated directly ------------- */
+/* ---- HLMS / HLMS_PC against Zhang et al. 2012 Eq. (7) and Eq. (10) evaluated directly ------------- */
 
 static void mv2(const double *Arow, const double *x, double *y) {
   y[0] = Arow[0] * x[0] + Arow[1] * x[1];

@@ -212,7 +212,7 @@ static void test_tfunctions(void) {
 /* {====================================================================== section models */
 
 /* The 8-state system of Lee, Jiang & Wong (1999) / Lee, Price & Wong (1999), Eq. 47 and the
- * appendix of seed 000 (Dimitriadis 2008), written out independently: in the nondimensional
+ * appendix of Dimitriadis 2008 (Dimitriadis 2008), written out independently: in the nondimensional
  * time s = V t / b with y = (xi, alpha, xi', alpha', w1, w2, w3, w4),
  *   [c0 c1; d0 d1] y'' + [c2 c3; d2 d3] y' + [c4 + c10, c5; d4, d5 + d10] y
  *     + [c6 .. c9; d6 .. d9] w = 0,
@@ -290,7 +290,7 @@ static void check_against_lee(double mu, double a, double xa, double ra, double 
 }
 
 static void test_lee_system(void) {
-  /* the Lee airfoil itself (seed 000 Sec. V: a = -1/2 makes every (1 + 2a) term vanish) */
+  /* the Lee airfoil itself (Dimitriadis 2008 Sec. V: a = -1/2 makes every (1 + 2a) term vanish) */
   check_against_lee(100, -0.5, 0.25, 0.5, 0.2, 0.0, 0.0, 1, 1, 1, 6.285, NULL);
   /* a general set, with damping, exercising every coefficient */
   check_against_lee(50, -0.3, 0.2, 0.55, 0.4, 0.02, 0.03, 1, 1, 1, 3.7, NULL);

@@ -1,7 +1,7 @@
 /* Static aeroelasticity (divergence, control reversal, static response) and the BACT and NATA
  * models, against closed forms computed here by hand -- never against the solvers' own output:
  *
- *  - a 1-DOF torsional section: q_D = K / (S c CM_alpha) (Looye 1998, seed 004);
+ *  - a 1-DOF torsional section: q_D = K / (S c CM_alpha) (Looye 1998);
  *  - a 2-DOF model with fully coupled K, Q0, Qc, Ly: the roots of det(K - q Q0) (a quadratic,
  *    expanded by hand) and of det(K - q Q0) Lu + q Ly adj(K - q Q0) Qc (another quadratic);
  *  - BACT: q_D = K_theta / (S c CM_alpha), and the reversal closed form in both of its forms
@@ -318,7 +318,7 @@ static void test_bact(void) {
   /* mode: theta = 1, K_h h = -q S CL_alpha theta (the lift lifts the section: h is down) */
   WG_CHECK_NEAR(WG_AT(s.shapes, 1, 0), 1.0, 1e-12);
   WG_CHECK_NEAR(WG_AT(s.shapes, 0, 0), -qd * p.S * p.CL_alpha / p.K_h, 1e-10);
-  /* seed 004: q_D = 424.8 psf = 20.34 kPa (4 figures) */
+  /* Looye 1998: q_D = 424.8 psf = 20.34 kPa (4 figures) */
   WG_CHECK_NEAR(s.q[0] / WG_PSF, 424.8, 0.05);
   WG_CHECK_NEAR(s.q[0], 20.34e3, 5.0);
 
@@ -336,7 +336,7 @@ static void test_bact(void) {
   WG_CHECK_NEAR(WG_AT(s.shapes, 0, 0), 0.0, 1e-12);
   WG_CHECK_NEAR(WG_AT(s.shapes, 1, 0),
                 qr * p.S * p.c * p.CM_delta / (p.K_theta - qr * p.S * p.c * p.CM_alpha), 1e-10);
-  /* seed 004: q_R = 169 kPa (3 figures) */
+  /* Looye 1998: q_R = 169 kPa (3 figures) */
   WG_CHECK_NEAR(s.q[0], 169e3, 0.5e3);
 
   /* the moment output: M = q S c (CM_a theta + CM_d delta) with theta as above vanishes where

@@ -1,6 +1,6 @@
-/* The Lee et al. pitch-plunge airfoil (seed 000 appendix; models/lee_airfoil.lua) for the C
+/* The Lee et al. pitch-plunge airfoil (Dimitriadis 2008 appendix; models/lee_airfoil.lua) for the C
  * tests: the 8-state section with Wagner aerodynamics, and the relative cubic pitch spring of
- * seed 000 Sec. V (beta_alpha = k3). */
+ * Dimitriadis 2008 Sec. V (beta_alpha = k3). */
 #ifndef WG_LEE_H
 #define WG_LEE_H
 

@@ -191,7 +191,7 @@ describe("wagner.system on a model", function()
     assert.is_true(maxabs(sys:f(x) - expect) <= 1e-14 * maxabs(expect))
   end)
 
-  it("adds the NATA stall loads of seed 001 Eqs. 2-4 (cubic part) and the identified pitch spring", function()
+  it("adds the NATA stall loads of Abdelkefi & Ghommem 2013 Eqs. 2-4 (cubic part) and the identified pitch spring", function()
     local data = wg.data.load("nata")
     local p = data.params
     local m = wg.model.nata(p)

@@ -1,5 +1,5 @@
 -- BACT static aeroelasticity against G. Looye, "Basics of Aeroelasticity and Flutter Analysis",
--- DLR lecture, 1998 (seed 004):
+-- DLR lecture, 1998:
 --   torsional divergence  q_D = K_theta / (S c CM_alpha) = 3000 / (3.556 * 1.333 * 1.490)
 --                             = 424.8 psf = 20.34 kPa;
 --   control reversal      q_R = -K_theta / (S c) * CL_delta / (CL_alpha * CMAC_delta) = 169 kPa.

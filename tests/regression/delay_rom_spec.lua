@@ -1,4 +1,4 @@
--- Time-delay self-excited oscillator ROMs identified by normal-form matching (seed 001,
+-- Time-delay self-excited oscillator ROMs identified by normal-form matching (Abdelkefi & Ghommem 2013,
 -- Abdelkefi & Ghommem 2013, Sec. 4, Eqs. 22-39, Tables 2-5; lua/wagner/delay_rom.lua; the
 -- derivation and the numbers are in docs/methods/delay-roms.md). The forms, dU = U - U_f,
 -- Omega = omega_f (1 + delta1 dU), u_tau = u(t - tau):
@@ -125,7 +125,7 @@ describe("delay ROM normal forms (multiple scales) against their own DDEs", func
   end)
 end)
 
-describe("NATA delay ROMs (seed 001 Sec. 4, Tables 2-5)", function()
+describe("NATA delay ROMs (Abdelkefi & Ghommem 2013 Sec. 4, Tables 2-5)", function()
   local data = wg.data.load("nata")
   local model = wg.model.nata(data.params)
   -- c_s = 10.5 as in nform_spec.lua: inside the range that reproduces the seed's

@@ -9,7 +9,7 @@ local wg = require "wagner"
 local function run(args) return require("testutil").run_script("cont/lee_airfoil.lua", args) end
 
 describe("scripts/cont/lee_airfoil.lua", function()
-  it("finds the Hopf point and both folds of seed 000 Fig. 2", function()
+  it("finds the Hopf point and both folds of Dimitriadis 2008 Fig. 2", function()
     local j, out = run("--json")
     assert.truthy(out:find("special point LP", 1, true))
     assert.is_true(math.abs(j.U_L - 6.2851) < 1e-4 * 6.2851)

@@ -1,6 +1,6 @@
 -- The flutter solvers on the typical sections.
 --
--- 1. The Lee airfoil (seed 000 Sec. V and appendix; Lee, Jiang & Wong 1999): its linear flutter
+-- 1. The Lee airfoil (Dimitriadis 2008 Sec. V and appendix; Lee, Jiang & Wong 1999): its linear flutter
 --    speed by the p-method on the 8-state Wagner model is U*_L = 6.2851 (Lee et al.; 6.29 in seed
 --    000). The solver locates the crossing to 1e-12 in the path parameter, so the 1e-4 relative
 --    tolerance is the published number's rounding (5 significant figures).

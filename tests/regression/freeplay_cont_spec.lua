@@ -1,4 +1,4 @@
--- Continuation of the freeplay LCOs of the Lee airfoil (seed 000 Secs. II and VI; the system of
+-- Continuation of the freeplay LCOs of the Lee airfoil (Dimitriadis 2008 Secs. II and VI; the system of
 -- tests/regression/freeplay_section_spec.lua: the pitch spring replaced by a freeplay spring of
 -- the same stiffness and half-gap delta). The shooting flow is integrated with events on, so
 -- the kinks at alpha = +-delta are located (engine/cont/shoot.c, "Nonsmooth systems"); f is

@@ -1,6 +1,6 @@
--- A pitch-freeplay section (seed 000 Sec. VI, Eq. 54, applied to the Lee airfoil of Sec. V):
+-- A pitch-freeplay section (Dimitriadis 2008 Sec. VI, Eq. 54, applied to the Lee airfoil of Sec. V):
 -- the pitch spring of the Lee airfoil replaced by a freeplay spring of the same stiffness and
--- half-gap delta. Seed 000 (for its transport aircraft): the LCOs are governed by two linear
+-- half-gap delta. Dimitriadis 2008 (for its transport aircraft): the LCOs are governed by two linear
 -- systems, the inner one with zero stiffness in the freeplay spring and the outer one with the
 -- full stiffness; LCOs start at the inner system's flutter speed with amplitude about delta and
 -- grow without bound as the outer system's flutter speed is approached.
@@ -29,7 +29,7 @@ local function run(U, delta, x0, T)
   return tr:lco { state = "alpha" }, tr, sys
 end
 
-describe("pitch freeplay on the Lee airfoil (seed 000 Sec. VI)", function()
+describe("pitch freeplay on the Lee airfoil (Dimitriadis 2008 Sec. VI)", function()
   local delta = 0.001
   local U_inner = flutter_speed(0, 0.5, 3)
 

@@ -7,7 +7,7 @@
 -- to three figures, and published strip-theory analyses of the wing spread by about 1 % with
 -- their discretisations.
 --
--- Second check (issue 3, seed 003's P-LS): the p-method on a rational function approximation of
+-- Second check (issue 3, Botez et al.'s (2003) P-LS): the p-method on a rational function approximation of
 -- the tabulated Q(ik) agrees with p-k on the table within 1 %, for Roger least squares and for
 -- minimum state; and the k-method on the table agrees with p-k (both exact at the flutter point;
 -- 1e-6, limited by the spline interpolation being the same function for both).

@@ -1,7 +1,7 @@
 -- A nonlinear element on a Nastran modal model: the Goland wing (models/goland/goland.op4,
 -- strip-theory Theodorsen aerodynamics), its Q(ik) fitted by Roger's approximation with four
--- lags (seed 000 Eqs. 49-52), and a hardening cubic spring on a combination of modal
--- coordinates (u = q2 + 0.3 q3, a twist-like combination of the two torsion modes, as seed 000
+-- lags (Dimitriadis 2008 Eqs. 49-52), and a hardening cubic spring on a combination of modal
+-- coordinates (u = q2 + 0.3 q3, a twist-like combination of the two torsion modes, as Dimitriadis 2008
 -- Eq. 53 puts a spring on a combination of nodal rotations through the modal matrix).
 --
 -- Independent references: the linear flutter point of the same state space by the p-method

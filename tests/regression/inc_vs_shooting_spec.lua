@@ -1,6 +1,6 @@
--- Incremental numerical continuation (INC, seed 000 Sec. III) against shooting (Sec. II) on the
+-- Incremental numerical continuation (INC, Dimitriadis 2008 Sec. III) against shooting (Sec. II) on the
 -- Lee airfoil with cubic pitch stiffness beta_alpha = 80, from the shooting LCO at
--- U*/U*_L = 1.2 to 1.6: the trend of seed 000 Figs. 9-10 (there for the GTA, m = 501 ... 10001:
+-- U*/U*_L = 1.2 to 1.6: the trend of Dimitriadis 2008 Figs. 9-10 (there for the GTA, m = 501 ... 10001:
 -- "increasing values of m yield significantly improved LCO estimates").
 --
 -- INC's error has two parts: O(1/m) from the forward differences over the m points of the
@@ -24,7 +24,7 @@ local wg = require "wagner"
 local sec = wg.model.section(wg.data.load("lee_airfoil"))
 local sys = sec:system { U = 6.2851, elements = { wg.nl.cubic { dof = "alpha", k3 = 80, relative = true } } }
 
-describe("INC against shooting on the Lee airfoil, beta_alpha = 80 (seed 000 Figs. 9-10)", function()
+describe("INC against shooting on the Lee airfoil, beta_alpha = 80 (Dimitriadis 2008 Figs. 9-10)", function()
   local hopf = wg.cont.hopf(sys, { param = "U", near = 6.2851 })
   local UL = hopf.p
   local shoot = wg.cont.lco(sys, hopf, { pmax = 1.7 * UL, uz = { 1.2 * UL, 1.6 * UL }, progress = false })

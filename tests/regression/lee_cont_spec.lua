@@ -1,7 +1,7 @@
 -- The flagship case by continuation: the Lee et al. airfoil with cubic pitch stiffness
--- beta_alpha = 80 (seed 000, Dimitriadis 2008, Sec. V, Fig. 2).
+-- beta_alpha = 80 (Dimitriadis 2008, Sec. V, Fig. 2).
 --
--- Published (seed 000): a supercritical Hopf bifurcation at U*_L = 6.29 (6.2851, Lee et al.
+-- Published (Dimitriadis 2008): a supercritical Hopf bifurcation at U*_L = 6.29 (6.2851, Lee et al.
 -- 1999); the LCO branch reaches U*/U*_L = 2.35, where it folds and becomes unstable, folds
 -- back at 1.85 and is stable again; two stable LCOs coexist between 1.85 and 2.35. The fold
 -- positions are read from the seed's text to two decimals: tolerance 0.01.
@@ -23,7 +23,7 @@ local function integrate(ratio, alpha0, T)
   return tr:lco { state = "alpha" }
 end
 
-describe("Lee airfoil, beta_alpha = 80, by continuation (seed 000 Fig. 2)", function()
+describe("Lee airfoil, beta_alpha = 80, by continuation (Dimitriadis 2008 Fig. 2)", function()
   local hopf = wg.cont.hopf(sys, { param = "U", near = UL_pub })
   local b = wg.cont.lco(sys, hopf, { pmax = 2.6 * UL_pub, uz = { 1.6 * UL_pub, 2.2 * UL_pub }, progress = false })
   local special = b:special()

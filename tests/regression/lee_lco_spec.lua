@@ -1,8 +1,8 @@
--- The Lee et al. pitch-plunge airfoil with cubic pitch stiffness beta_alpha = 80 (seed 000,
+-- The Lee et al. pitch-plunge airfoil with cubic pitch stiffness beta_alpha = 80 (Dimitriadis 2008,
 -- Dimitriadis 2008, Sec. V, Figs. 1-2), by time integration.
 --
 -- Published: a supercritical Hopf bifurcation at the linear flutter speed U*_L = 6.2851
--- (Lee et al. 1999; 6.29 in seed 000), and two stable LCO branches between U*/U*_L = 1.85 and
+-- (Lee et al. 1999; 6.29 in Dimitriadis 2008), and two stable LCO branches between U*/U*_L = 1.85 and
 -- 2.35 (folds found by continuation), so that the jump near U*/U*_L = 2 seen in numerical
 -- integration (Fig. 1) depends on the initial conditions. The LCO frequency drops from about
 -- 0.06 to about 0.045 rad per unit of Lee's time U t / b at the jump (Fig. 2c).
@@ -20,7 +20,7 @@ local function lco(ratio, alpha0, method, T, tskip)
   return tr:lco { state = "alpha", t_skip = tskip }
 end
 
-describe("Lee airfoil, beta_alpha = 80 (seed 000 Sec. V)", function()
+describe("Lee airfoil, beta_alpha = 80 (Dimitriadis 2008 Sec. V)", function()
   it("decays below U*_L and has LCOs growing as sqrt(U - U_H) above it, with U_H at the published U*_L", function()
     assert.equal("decayed", lco(0.98, 0.02, nil, 6000).kind)
     -- near a supercritical Hopf point the squared amplitude is linear in the speed; the line
@@ -65,7 +65,7 @@ describe("Lee airfoil, beta_alpha = 80 (seed 000 Sec. V)", function()
   end)
 
   it("jumps to the large-amplitude LCO near U*/U*_L = 2, depending on initial conditions", function()
-    -- published bistable range 1.85 .. 2.35 (seed 000, from continuation); test at 1.7 (one
+    -- published bistable range 1.85 .. 2.35 (Dimitriadis 2008, from continuation); test at 1.7 (one
     -- LCO), 2.2 (two: which one depends on the start) and 2.5 (one, the upper branch), each
     -- 0.15 away from the published folds.
     local small_ic, large_ic = 0.01, 0.5

@@ -4,7 +4,7 @@
 --
 -- Published: U*_L = V/(b omega_alpha) = 6.2851 (B. H. K. Lee, L. Y. Jiang, Y. S. Wong,
 -- J. Fluids Struct. 13 (1999) 75-101; Lee, Price & Wong, Prog. Aerospace Sci. 35 (1999)
--- 205-334), quoted as 6.29 by Dimitriadis (J. Aircraft 45(3), 2008, Sec. V; seed 000), where
+-- 205-334), quoted as 6.29 by Dimitriadis (J. Aircraft 45(3), 2008, Sec. V; Dimitriadis 2008), where
 -- the shooting method finds the Hopf bifurcation of the same 8-state system.
 --
 -- The flutter speed here is where the largest real part of an eigenvalue of model:A(U)
@@ -52,7 +52,7 @@ end
 local scale = math.abs(K:det())
 
 describe("Lee et al. airfoil, linear flutter (Wagner aerodynamics)", function()
-  it("flutters at U*_L = 6.2851 (Lee, Jiang & Wong 1999; seed 000: 6.29)", function()
+  it("flutters at U*_L = 6.2851 (Lee, Jiang & Wong 1999; Dimitriadis 2008: 6.29)", function()
     print(string.format("\n  U*_L = %.6f, omega_F/omega_alpha = %.6f, k_F = %.6f", UL, wL, wL / UL))
     assert.is_true(math.abs(UL - 6.2851) < 1e-3 * 6.2851, "U*_L = " .. UL)
     -- below the crossing every mode is damped; just above one is not

@@ -1,5 +1,5 @@
 -- The secondary bifurcation of the Lee airfoil with cubic pitch AND plunge stiffness,
--- beta_alpha = 80, beta_xi = 20 (seed 000, Dimitriadis 2008, Sec. V, Figs. 3-4; Lee & Liu).
+-- beta_alpha = 80, beta_xi = 20 (Dimitriadis 2008, Sec. V, Figs. 3-4; Lee & Liu).
 --
 -- The seed: "one of the real parts [of the eigenvalues of the shooting Jacobian
 -- [dF/dx0 dF/dT]] becomes zero at U*/U*_L = 1.78 ... the jump coincides with the secondary
@@ -46,7 +46,7 @@ local function extreme_peaks(r)
   return hi, lo
 end
 
-describe("Lee airfoil, beta_alpha = 80, beta_xi = 20: the secondary bifurcation (seed 000 Figs. 3-4)", function()
+describe("Lee airfoil, beta_alpha = 80, beta_xi = 20: the secondary bifurcation (Dimitriadis 2008 Figs. 3-4)", function()
   local hopf = wg.cont.hopf(sys, { param = "U", near = UL })
   local b = wg.cont.lco(sys, hopf, { pmax = 2.2 * UL, dsmax = 0.1, uz = { 1.7 * UL }, progress = false })
   local bp = find(b, "BP")

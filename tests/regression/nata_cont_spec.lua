@@ -1,4 +1,4 @@
--- NATA (Abdelkefi & Ghommem 2013, seed 001) with a nonlinear pitch spring, by continuation,
+-- NATA (Abdelkefi & Ghommem 2013) with a nonlinear pitch spring, by continuation,
 -- every continuation result cross-checked against brute-force integration (wagner.ode.solve +
 -- Trajectory:lco, DOP853 at rtol 1e-10) run to convergence from small and large starts.
 --
@@ -99,7 +99,7 @@ local function flutter_speed(k)
   return 0.5 * (lo + hi)
 end
 
-describe("NATA with the cubic pitch spring k_alpha2 = 667.685 (seed 001)", function()
+describe("NATA with the cubic pitch spring k_alpha2 = 667.685 (Abdelkefi & Ghommem 2013)", function()
   local sys = system { cubic(k3) }
   local hopf = wg.cont.hopf(sys, { param = "U", near = 9 })
   local b = wg.cont.lco(sys, hopf, { pmin = 5, pmax = 12, uz = { 6.35, 8.5, 9.5, 11 }, progress = false })

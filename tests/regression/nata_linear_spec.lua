@@ -1,5 +1,5 @@
 -- NATA linear flutter against A. Abdelkefi, M. Ghommem, "Model Reduction of Nonlinear
--- Aeroelastic Systems Experiencing Hopf Bifurcation", JMSIC 1 (2013) (seed 001), Sec. 2 and
+-- Aeroelastic Systems Experiencing Hopf Bifurcation", JMSIC 1 (2013) (Abdelkefi & Ghommem 2013), Sec. 2 and
 -- Fig. 2: the largest real part of the eigenvalues of A(U) (their Eq. 9) crosses zero at
 -- U = 9.12 m/s, with Table 1's parameters at rho = 1.225 kg/m^3 and I_alpha, c_l_alpha,
 -- c_m_alpha of Strganac et al. (models/nata.lua gives the sources).

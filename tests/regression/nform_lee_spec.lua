@@ -1,9 +1,9 @@
--- scripts/nform/lee.lua: the Hopf normal form of the Lee et al. airfoil (seed 000, Dimitriadis
+-- scripts/nform/lee.lua: the Hopf normal form of the Lee et al. airfoil (Dimitriadis
 -- 2008 Sec. V; beta_alpha = 80, Wagner aerodynamics) against its shooting branch. Independent
--- values: the published U*_L = 6.2851 (linear flutter, seed 000 / Lee et al. 1999; the Hopf
+-- values: the published U*_L = 6.2851 (linear flutter, Dimitriadis 2008 / Lee et al. 1999; the Hopf
 -- point of the nonlinear system is the same point, the spring being cubic), the published
--- folds of the LCO branch at U*/U*_L = 2.35 and 1.85 (seed 000, from continuation; 0.01 as in
--- lee_cont_spec.lua), the supercritical onset (seed 000: stable LCOs grow from U*_L), and the
+-- folds of the LCO branch at U*/U*_L = 2.35 and 1.85 (Dimitriadis 2008, from continuation; 0.01 as in
+-- lee_cont_spec.lua), the supercritical onset (Dimitriadis 2008: stable LCOs grow from U*_L), and the
 -- shooting amplitudes the script computes beside the normal form's (nform_spec.lua checks the
 -- same comparison in process, with the tolerances explained there).
 local wg = require "wagner"

@@ -1,7 +1,7 @@
--- Hopf normal forms (wagner.nform) against seed 001 (Abdelkefi & Ghommem 2013, JMSIC 1: NATA,
+-- Hopf normal forms (wagner.nform) against Abdelkefi & Ghommem 2013 (Abdelkefi & Ghommem 2013, JMSIC 1: NATA,
 -- Sec. 3, Eqs. 16-21, Table 2) and against shooting continuation (an independent method).
 --
--- Seed 001's normal form (Eq. 16) Y3' = (j omega + K33 dU) Y3 + N_e Y3^2 conj(Y3), X = P Y (P the
+-- Abdelkefi & Ghommem 2013's normal form (Eq. 16) Y3' = (j omega + K33 dU) Y3 + N_e Y3^2 conj(Y3), X = P Y (P the
 -- eigenvectors of A(U_f), unit columns), Y3 = (a/2) e^{j(omega t + beta)} (Eq. 17), is ours with
 -- w = Y3, N_e = c1, K33 = dlambda/dU, a = 2 r (docs/methods/normal-forms.md). Its Table 2 gives
 -- the linear coefficients of the time-delay oscillators built from it: mu = 0.868 (U - U_f) and
@@ -69,7 +69,7 @@ local function slope(rows, state, Uf)
   return (y1 * d2 * d2 - y2 * d1 * d1) / (d1 * d2 * (d2 - d1))
 end
 
-describe("NATA normal form (seed 001 Sec. 3)", function()
+describe("NATA normal form (Abdelkefi & Ghommem 2013 Sec. 3)", function()
   local nf = nata(10, cs_pick)
 
   it("has the Hopf point at the published 9.12 m/s and the linear coefficients of Table 2", function()
@@ -189,7 +189,7 @@ describe("NATA normal form (seed 001 Sec. 3)", function()
   end)
 end)
 
-describe("Lee airfoil normal form (seed 000), near U*_L", function()
+describe("Lee airfoil normal form (Dimitriadis 2008), near U*_L", function()
   local sec = wg.model.section(wg.data.load("lee_airfoil"))
   local sys = sec:system { U = 6.2851, elements = { wg.nl.cubic { dof = "alpha", k3 = 80, relative = true } } }
   local h = wg.cont.hopf(sys, { param = "U", near = 6.2851 })
@@ -261,7 +261,7 @@ describe("scripts/nform/nata.lua", function()
       local eps = math.abs(v[2] - 1)
       assert.is_true(math.abs(v[4] / v[5] - 1) < 2.5 * eps + 1e-3, l)
     end
-    assert.is_true(j.rom_tau > 0.37 and j.rom_tau < 0.39) -- seed 001 Table 2: 0.378
+    assert.is_true(j.rom_tau > 0.37 and j.rom_tau < 0.39) -- Abdelkefi & Ghommem 2013 Table 2: 0.378
     f:close()
     os.execute("rm -rf '" .. dir .. "'")
     assert.equal(7, n)

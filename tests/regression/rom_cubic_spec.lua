@@ -1,7 +1,7 @@
 -- Structural nonlinearity with the ROM coupling: the Lee et al. airfoil with the cubic pitch
--- spring K_alpha (alpha + 80 alpha^3) of seed 000 Fig. 2 (the flagship case), its aerodynamics
+-- spring K_alpha (alpha + 80 alpha^3) of Dimitriadis 2008 Fig. 2 (the flagship case), its aerodynamics
 -- (a) the discrete Wagner load solver and (b) a recursive RBF network trained on that solver's
--- self-excited responses of the LINEAR section, both coupled by seed 002's Eq. (10) with the
+-- self-excited responses of the LINEAR section, both coupled by Zhang et al.'s (2012) Eq. (10) with the
 -- spring in the extrapolated "nonlinear load" (wagner.rom.couple, springs).
 --
 -- Independent reference: the LCO branch of the continuous 8-state model by shooting

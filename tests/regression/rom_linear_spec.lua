@@ -1,4 +1,4 @@
--- The linear check of seed 002 (Zhang, Wang, Ye & Quan, AIAA J. 50(5), 2012): a recursive RBF
+-- The linear check of Zhang et al. 2012 (Zhang, Wang, Ye & Quan, AIAA J. 50(5), 2012): a recursive RBF
 -- network trained on a linear aerodynamic model must give that model's flutter speed.
 --
 -- Model: the Lee et al. pitch-plunge airfoil (models/lee_airfoil.lua: mu = 100, a = -1/2,

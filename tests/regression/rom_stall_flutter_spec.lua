@@ -1,4 +1,4 @@
--- Seed 002's central claim (Zhang, Wang, Ye & Quan, AIAA J. 50(5), 2012, Sec. IV.B): a
+-- Zhang et al. 2012's central claim (Zhang, Wang, Ye & Quan, AIAA J. 50(5), 2012, Sec. IV.B): a
 -- recursive RBF network trained on self-excited responses predicts the LCOs of the full-order
 -- aeroelastic model over a range of reduced velocity. Here the full-order model is the
 -- pitch-plunge section of models/stall_flutter_section.lua with the Leishman-Beddoes

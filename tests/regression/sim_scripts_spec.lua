@@ -1,5 +1,5 @@
 -- The time-integration scripts under scripts/sim/ (the Lee et al. airfoil with cubic pitch
--- stiffness beta_alpha = 80, seed 000 = Dimitriadis, J. Aircraft 45(3) 2008, Sec. V, Figs. 1-2):
+-- stiffness beta_alpha = 80, Dimitriadis 2008 = Dimitriadis, J. Aircraft 45(3) 2008, Sec. V, Figs. 1-2):
 -- each runs, prints its summary, and with --json ends with one JSON object whose figures match
 -- the published picture.
 --
@@ -24,7 +24,7 @@ local function within(x, lo, hi, what)
                  string.format("%s = %s, expected in [%g, %g]", what, tostring(x), lo, hi))
 end
 
-describe("scripts/sim (seed 000 Sec. V, Lee airfoil, beta_alpha = 80)", function()
+describe("scripts/sim (Dimitriadis 2008 Sec. V, Lee airfoil, beta_alpha = 80)", function()
   local th -- lee_time_history at the default U*/U*_L = 1.6
 
   it("lee_time_history.lua: an LCO at 1.6 U*_L with the frequency of Fig. 2c", function()

@@ -58,7 +58,7 @@ typedef struct wg_bact_params {
   double CL_delta, CM_delta;         /* per rad of trailing-edge deflection (down positive) */
 } wg_bact_params;
 
-/* The defaults: seed 004's numbers (K_theta, S, c, CM_alpha) and the Waszak (1996) values
+/* The defaults: Looye's (1998) numbers (K_theta, S, c, CM_alpha) and the Waszak (1996) values
  * recorded with their provenance in models/bact.lua, converted to SI. */
 void wg_bact_defaults(wg_bact_params *p);
 

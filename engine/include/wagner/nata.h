@@ -46,7 +46,7 @@ typedef struct wg_nata_params {
   double span;       /* span factor s of the aerodynamic loads (m; 1 = none) */
 } wg_nata_params;
 
-/* Seed 001's Table 1 with I_alpha, c_l_alpha, c_m_alpha = (1/2 + a) c_l_alpha from Strganac
+/* Abdelkefi & Ghommem 2013's Table 1 with I_alpha, c_l_alpha, c_m_alpha = (1/2 + a) c_l_alpha from Strganac
  * et al. (models/nata.lua gives the sources), span 1. */
 void wg_nata_defaults(wg_nata_params *p);
 

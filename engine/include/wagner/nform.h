@@ -1,4 +1,4 @@
-/* Normal forms (seed 001, Abdelkefi & Ghommem 2013, Sec. 3; Kuznetsov, Elements of Applied
+/* Normal forms (Abdelkefi & Ghommem 2013, Sec. 3; Kuznetsov, Elements of Applied
  * Bifurcation Theory, 3rd ed., Secs. 3.5 and 5.4): the Hopf normal form of any system at a
  * located Hopf point (cont.h: wg_hopf_locate), and the limit cycles it predicts.
  *
@@ -15,7 +15,7 @@
  *                   with x_p = dx_E/dp = -A^-1 df/dp (the equilibrium's own motion)
  *   Lyapunov        l1 = Re c1 / omega (Kuznetsov's first Lyapunov coefficient, as
  *                   wg_hopf_locate computes it); Re c1 < 0 supercritical, > 0 subcritical
- *   seed 001        N_e (Eq. 16, Y3' = (j omega + K33 dU) Y3 + N_e Y3^2 conj(Y3), X = P Y with
+ *   Abdelkefi & Ghommem 2013        N_e (Eq. 16, Y3' = (j omega + K33 dU) Y3 + N_e Y3^2 conj(Y3), X = P Y with
  *                   the eigenvector columns of P of unit norm) = c1; the seed's amplitude
  *                   a = 2 |Y3| (Eq. 17) = 2 r, so Eq. 18's a^2 = -4 mu_r / N_er is 4 r^2
  *
@@ -83,7 +83,7 @@ typedef struct wg_nform {
   double complex c1;          /* the cubic normal-form coefficient */
   double complex c1_cubic;    /* its part (1/2) <p, C(q,q,conj q)> (the rest: center manifold) */
   double c1_err;              /* an estimate of the difference error of c1 */
-  double complex Ne;          /* seed 001's N_e (= c1, see above) */
+  double complex Ne;          /* Abdelkefi & Ghommem's (2013) N_e (= c1, see above) */
   double l1;                  /* Re c1 / omega */
   double re_lambda;           /* Re of the critical eigenvalue at (x_E, p_c): the Hopf residual */
   wg_nform_kind kind;

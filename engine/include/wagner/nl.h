@@ -16,7 +16,7 @@
  * law is the total (default 0; every kind but STALL, which refuses a nonzero k_lin):
  *   POLY      F = sum_{j=1}^{order} k_j du^j - k_lin u   (cubic: k_3 only, or any order)
  *   FREEPLAY  F = K (du - delta) above the gap, K (du + delta) below, 0 inside
- *             (seed 000 Eq. 54, with offset u0, half-gap delta), minus k_lin u;
+ *             (Dimitriadis 2008 Eq. 54, with offset u0, half-gap delta), minus k_lin u;
  *             switching functions du - delta, du + delta (modes (+1, +1): above, (-1, -1):
  *             below, (-1, +1): inside; (+1, -1) cannot occur with delta >= 0 and is read as
  *             above)
@@ -32,8 +32,8 @@
  *             |z| (nexp = 1 only, and only in dZ/dz) is taken from z itself
  *   STALL     F = rho U^2 sum_j c_j du^j  for j = 2..order (the polynomial part beyond the
  *             linear aerodynamics the model already has), u = the effective angle of attack
- *             alpha + h'/U + (1/2 - a) b alpha'/U of seed 001 Eq. (4), w the lift/moment
- *             direction (seed 001 Eqs. 2-3): for NATA, a = (0, 1), d = (1, (1/2 - a) b),
+ *             alpha + h'/U + (1/2 - a) b alpha'/U of Abdelkefi & Ghommem 2013 Eq. (4), w the lift/moment
+ *             direction (Abdelkefi & Ghommem 2013 Eqs. 2-3): for NATA, a = (0, 1), d = (1, (1/2 - a) b),
  *             w = s (-b c_l_alpha, b^2 c_m_alpha), c_3 = c_s gives f = the cubic part of
  *             (-L, M)
  *

@@ -12,8 +12,8 @@
  *   RK4         classical Runge-Kutta, fixed step h; cubic Hermite dense output.
  *   NEWMARK     Newmark-beta on the second-order form (needs sys->n2 > 0); states past 2 n2
  *               by the trapezoidal rule; Newton with the system Jacobian; fixed step h.
- *   HLMS        the explicit second-order Adams scheme of seed 002 Eq. (7), fixed step h.
- *   HLMS_PC     the hybrid predictor-corrector of seed 002 Eq. (10): the linear part Alin x
+ *   HLMS        the explicit second-order Adams scheme of Zhang et al. 2012 Eq. (7), fixed step h.
+ *   HLMS_PC     the hybrid predictor-corrector of Zhang et al. 2012 Eq. (10): the linear part Alin x
  *               predicted by AB2 and corrected by the trapezoidal rule, the load r = f - Alin x
  *               evaluated once per step and extrapolated (Eq. 9). Alin = 0 when sys->Alin is
  *               NULL (the scheme is then AB2). Fixed step h; first step by RK2 (Heun).

@@ -1,5 +1,5 @@
 /* Gaussian radial-basis-function (RBF) networks: the static nonlinear map at the heart of the
- * RBF reduced-order models of unsteady aerodynamics (Zhang et al., seed 002, Sec. II).
+ * RBF reduced-order models of unsteady aerodynamics (Zhang et al., Zhang et al. 2012, Sec. II).
  *
  * A network maps an input x (s components) to an output y (l components):
  *

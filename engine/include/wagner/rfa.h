@@ -26,7 +26,7 @@ typedef enum wg_rfa_kind { WG_RFA_ROGER = 0, WG_RFA_PADE = 1, WG_RFA_MINSTATE = 
 typedef struct wg_rfa_opts {
   int nlags;            /* Roger / Pade: lags (per column for Pade); minimum state: lag states */
   const double *lags;   /* initial lags (nlags values, used for every column with Pade), or NULL
-                           for b_j = 1.7 k_max (j/(nlags+1))^2 (seed 000 Eq. 50) */
+                           for b_j = 1.7 k_max (j/(nlags+1))^2 (Dimitriadis 2008 Eq. 50) */
   int optimize;         /* optimise the lags */
   int exact_k0;         /* reproduce Q(0) exactly (needs k = 0 in the table) */
   const double *weights;/* weight of each tabulated k (nk values), or NULL for 1 */
@@ -62,8 +62,8 @@ wg_status wg_rfa_eval(const wg_rfa *r, double k, wg_mat *Q, wg_err *err);
 void wg_rfa_free(wg_rfa *r);
 
 /* A model with base's structure (M, B, K, g, bref, rho) and the fit as its aerodynamics: Q(ik)
- * from the fit, and the augmented time-domain state space (seed 000 Eqs. 51-52),
- * x = (eta, eta', lag states), for the p-method ("P-LS" of seed 003). The fit is copied. */
+ * from the fit, and the augmented time-domain state space (Dimitriadis 2008 Eqs. 51-52),
+ * x = (eta, eta', lag states), for the p-method ("P-LS" of Botez et al. 2003). The fit is copied. */
 wg_model *wg_rfa_model(const wg_model *base, const wg_rfa *r, wg_err *err);
 
 #ifdef __cplusplus

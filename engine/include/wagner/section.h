@@ -24,7 +24,7 @@
  *   w = (w1, w2) of pitch, (w3, w4) of plunge as in Lee et al., then (w5, w6) of the flap,
  *   w_j,l(t) = int_0^s exp(-b_l (s - s')) etahat_j(s') ds',  s = V t / b, etahat = (h/b, alpha, beta),
  * so that in the nondimensional time s the 2-DOF Wagner model is the 8-state system of
- * Lee, Jiang & Wong (1999) (seed 000 appendix). aero = "theodorsen" has no time-domain form.
+ * Lee, Jiang & Wong (1999) (Dimitriadis 2008 appendix). aero = "theodorsen" has no time-domain form.
  * The aerodynamics is incompressible: Mach must be 0.
  */
 #ifndef WAGNER_SECTION_H

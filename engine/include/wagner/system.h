@@ -17,7 +17,7 @@
  *
  * Linear part. Alin, when not NULL, is an nx x nx column-major matrix with f = Alin x + r(t, x)
  * where r is the "load" (nonlinear and external forces); the hybrid linear multistep scheme of
- * seed 002 treats Alin x implicitly and r explicitly. It is owned by the system's impl.
+ * Zhang et al. 2012 treats Alin x implicitly and r explicitly. It is owned by the system's impl.
  *
  * Counters: nfev / njev count calls of f / jac through wg_system_f / wg_system_jac (the
  * integrators report differences of them).

@@ -13,11 +13,11 @@ unknown fields are an error.
   I_theta = 3.796 kg m^2  pitch inertia about the pitch axis (2.80 slug ft^2)
   s_htheta = 0.0632 kg m  static imbalance, c.g. aft positive (0.0142 slug ft)
   K_h = 39200 N/m         plunge stiffness (2686 lbf/ft)
-  K_theta = 4067 N m/rad  pitch stiffness (3000 ft lbf/rad, seed 004)
+  K_theta = 4067 N m/rad  pitch stiffness (3000 ft lbf/rad, Looye 1998)
   zeta_h = 0.0014, zeta_theta = 0.001   in-vacuo damping ratios
-  S = 0.3304 m^2, c = 0.4063 m          reference area and chord (3.556 ft^2, 1.333 ft, seed 004)
+  S = 0.3304 m^2, c = 0.4063 m          reference area and chord (3.556 ft^2, 1.333 ft, Looye 1998)
   l = 0 m                 alpha = theta + h'/V + l theta'/V
-  CL_alpha = 4.584, CM_alpha = 1.490 (seed 004)     per rad, moments about the pitch axis
+  CL_alpha = 4.584, CM_alpha = 1.490 (Looye 1998)     per rad, moments about the pitch axis
   CL_alphadot = CM_alphadot = CL_q = CM_q = 0       per unit alpha' c/(2V), theta' c/(2V)
   CL_delta = 0.63, CM_delta = 0.1802                per rad of control deflection (CM_delta
                           about the pitch axis, from CMAC_delta = -0.0246; see models/bact.lua)
@@ -35,7 +35,7 @@ q_D = 20.34 kPa and q_R = 169.3 kPa.]] },
 
   { name = "wagner.model.nata", sig = "model = wagner.model.nata{ field = value, ... }",
     summary = "The Texas A&M NATA pitch-plunge apparatus, linearised, quasi-steady aerodynamics on the effective angle of attack.",
-    text = [[Abdelkefi & Ghommem (2013, seed 001) Eqs. 1-9 without the nonlinear springs and stall
+    text = [[Abdelkefi & Ghommem (2013) Eqs. 1-9 without the nonlinear springs and stall
 term, with Strganac et al.'s parameters. Coordinates (h, alpha): plunge h (m, down) and pitch
 alpha (rad, nose up) about the elastic axis. SI units; bref = b. Every field is optional;
 unknown fields are an error. Defaults (models/nata.lua has the sources):
@@ -51,12 +51,12 @@ unknown fields are an error. Defaults (models/nata.lua has the sources):
   k_h = 2844.4 N/m, k_alpha = 6.833 N m/rad    linear spring stiffnesses k_h0, k_alpha0
   c_l_alpha = 6.28        per rad
   c_m_alpha               per rad about the elastic axis; default (1/2 + a) c_l_alpha
-  span = 1 m              multiplies the loads (1: as in seed 001; Strganac et al. use 0.6)
+  span = 1 m              multiplies the loads (1: as in Abdelkefi & Ghommem 2013; Strganac et al. use 0.6)
 
 Aerodynamics: L = rho U^2 b span c_l_alpha alpha_eff, M = rho U^2 b^2 span c_m_alpha alpha_eff,
 alpha_eff = alpha + h'/U + (1/2 - a) b alpha'/U; Q(ik) = 2 span (A0 + (ik/b) A1). With the
 defaults the largest real part of model:A(U, 1.225):eig() crosses zero at U = 9.1245 m/s
-(seed 001: 9.12 m/s). The Mach argument is ignored.]] },
+(Abdelkefi & Ghommem 2013: 9.12 m/s). The Mach argument is ignored.]] },
 
   { name = "wagner.static.divergence",
     sig = "q, mode, candidates = wagner.static.divergence(model [, { mach = 0 }])",

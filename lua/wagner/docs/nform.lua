@@ -9,7 +9,7 @@ equilibrium, refined by Newton), xp (dx_E/dp), dlambda (Complex: d lambda/dp of 
 eigenvalue, including the equilibrium's motion), dlambda_shift (the part due to x_E moving),
 c1 (Complex), c1_cubic (its part (1/2) <p, C(q,q,conj q)>; the rest is the quadratic terms'
 center-manifold contribution), c1_err (a conservative estimate of c1's difference error), Ne
-(seed 001's N_e of Eq. 16, equal to c1 in this normalisation), l1 (Re c1 / omega, as
+(Abdelkefi & Ghommem's (2013) N_e of Eq. 16, equal to c1 in this normalisation), l1 (Re c1 / omega, as
 wagner.cont.hopf's l1), kind ("supercritical": Re c1 < 0, "subcritical", or "degenerate" when
 |Re c1| <= c1_err), re_lambda (Re of the critical eigenvalue at p_c: the Hopf residual), q =
 {re =, im =, abs = {per state}}, left = {re =, im =} (p), h20 = {re =, im =}, h11, names (the
@@ -23,7 +23,7 @@ step; exact up to rounding for polynomial nonlinearities. The system's parameter
 A switching surface (freeplay, ...) within reach of the difference stencils is refused.
 See docs/methods/normal-forms.md.]] },
   { name = "wagner.nform.amplitude", sig = "c = wagner.nform.amplitude(nf, p [, {order = 3 | 5, system = sys}])  -- or nil, message",
-    summary = "The cycle the normal form predicts at parameter p: c.r (|w|), c.omega, c.period, c.order, c.amp (per state, by index and name, half peak-to-peak). order = 3 (default): the leading order of seed 001 Eqs. 18-21; order = 5: to fifth order, relative error O((p - p_c)^2).",
+    summary = "The cycle the normal form predicts at parameter p: c.r (|w|), c.omega, c.period, c.order, c.amp (per state, by index and name, half peak-to-peak). order = 3 (default): the leading order of Abdelkefi & Ghommem 2013 Eqs. 18-21; order = 5: to fifth order, relative error O((p - p_c)^2).",
     text = [[order = 3: r^2 = -Re(dlambda) (p - p_c) / Re(c1), amp = 2 r |q_i|; omega(p) = omega + (Im dlambda -
 Re dlambda Im c1 / Re c1) (p - p_c). Relative error O(p - p_c) (NATA: 1.2 eps pitch, 1.8 eps
 plunge, eps = p/p_c - 1).
@@ -39,7 +39,7 @@ when nf has no fifth-order terms. See docs/methods/normal-forms.md, "Beyond lead
   { name = "NormalForm:__tostring", sig = "print(nf)",
     summary = "Kind, parameter and p_c, omega, c1, l1 and dlambda on one line (the nf table of wagner.nform.hopf carries the metatable wagner.NormalForm for this only).", text = "" },
   { name = "wagner.nform.delay_rom", sig = "list = wagner.nform.delay_rom(nf, {form = \"duffing\" | \"vdp\" | \"vdp_duffing\", tau_max =, tau =, state =, scale =, allow_negative =})",
-    summary = "Identifies the parameters of a time-delay self-excited oscillator (seed 001 Eqs. 22, 33, 37) by matching its normal form to nf's: one entry per solution tau, infeasible matches flagged.",
+    summary = "Identifies the parameters of a time-delay self-excited oscillator (Abdelkefi & Ghommem 2013 Eqs. 22, 33, 37) by matching its normal form to nf's: one entry per solution tau, infeasible matches flagged.",
     text = [[The forms (dU = U - U_f, mu = mu1 dU, delta = delta1 dU, Omega = omega_f (1 + delta),
 u_tau = u(t - tau)): "duffing" u'' + Omega^2 u = mu u' + Gamma (u - u_tau)^3; "vdp" u'' + Omega^2 u
 = mu u' - rho u' (u - u_tau)^2; "vdp_duffing" u'' + Omega^2 u = mu u' - rho u^2 u' + Gamma (u -

@@ -2,7 +2,7 @@
 local channel = [[The channel: dof = a coordinate number (1-based) or a name the model gives its
 coordinate ("h", "alpha", "beta" for sections and NATA, "h", "theta" for BACT, a modal model's
 mode names and an RFA model's those of its base, "q1", "q2", ... otherwise), or a = {weights} for a linear combination of the
-model's coordinates u = a . eta (the aileron of seed 000 Eq. 53: the difference of two nodal
+model's coordinates u = a . eta (the aileron of Dimitriadis 2008 Eq. 53: the difference of two nodal
 rotations mapped through the modal matrix). The element adds the generalized force -F w to the
 equations of motion, w = a unless w = {...} is given. Springs (poly, cubic, freeplay, pwl)
 also take: k_lin (default 0), the linear stiffness on the channel that the model already has,
@@ -19,7 +19,7 @@ return {
   { name = "wagner.nl.cubic", sig = "e = wagner.nl.cubic{dof | a, k3 =, k1 =, relative =, ...}",
     summary = "A cubic spring F = k1 u + k3 u^3 (the poly element of order 3).", text = channel },
   { name = "wagner.nl.freeplay", sig = "e = wagner.nl.freeplay{dof | a, delta =, K =, offset =, k_lin =, relative =, ...}",
-    summary = "Freeplay (seed 000 Eq. 54): F = K (u - offset - delta) above the gap, K (u - offset + delta) below, 0 inside; delta is half the gap.",
+    summary = "Freeplay (Dimitriadis 2008 Eq. 54): F = K (u - offset - delta) above the gap, K (u - offset + delta) below, 0 inside; delta is half the gap.",
     text = [[Two switching functions u - offset -/+ delta: integrators stop on them and restart, so the
 kinks are resolved to the event tolerance. To model freeplay in a spring the model already has
 (a section's pitch spring), give k_lin = that stiffness (or relative = true, K = 1, k_lin = 1),
@@ -36,14 +36,14 @@ sticking, which the integrators do not resolve (no Filippov sliding mode).]] },
     summary = "Bouc-Wen hysteresis with memory: F = alpha k u + (1 - alpha) k z, z' = v (A - (beta sign(v z) + gamma) |z|^n).",
     text = "The hysteretic variable z is one more state of the system (named '<name>.z1').\n" .. channel },
   { name = "wagner.nl.stall", sig = "e = wagner.nl.stall{a =, d =, w =, c2 =, c3 =, ..., name =}",
-    summary = "A stall polynomial in the effective angle of attack (seed 001 Eqs. 2-4): F = rho U^2 sum_j c_j u^j, u = a . eta + (d . eta') / U.",
+    summary = "A stall polynomial in the effective angle of attack (Abdelkefi & Ghommem 2013 Eqs. 2-4): F = rho U^2 sum_j c_j u^j, u = a . eta + (d . eta') / U.",
     text = [[For the NATA model u = alpha + h'/U + (1/2 - a) b alpha'/U, so a = {0, 1} and
 d = {1, (0.5 - a) b}; w holds the lift and moment directions per unit rho U^2 (the model's own
 linear aerodynamics already carry the linear term, so c2, c3, ... are the nonlinear part:
 for L = rho U^2 b c_la (a_eff - c_s a_eff^3) the cubic part is c3 = -c_s with
 w = {b c_la s, -b^2 c_ma s} in the NATA sign convention, s the span factor).]] },
   { name = "wagner.nl.nata_stall", sig = "e = wagner.nl.nata_stall{params =, c_s =, name = \"stall\"}",
-    summary = "The cubic stall part of the NATA loads (seed 001 Eqs. 2-4) for the NATA model built from the same params table.",
+    summary = "The cubic stall part of the NATA loads (Abdelkefi & Ghommem 2013 Eqs. 2-4) for the NATA model built from the same params table.",
     text = [[L = rho U^2 b s c_la (a_eff - c_s a_eff^3), M = rho U^2 b^2 s c_ma (a_eff - c_s a_eff^3),
 a_eff = alpha + h'/U + (1/2 - a) b alpha'/U; the model carries the linear part, the element
 the cubic one: a stall element with a = {0, 1}, d = {1, (1/2 - a) b}, w = {-b s c_la,

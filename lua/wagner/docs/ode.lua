@@ -3,7 +3,7 @@ local opts = [[Options: x0 (required for solve: a vector, list or table of named
 {t0, t1}; method = "dopri5" (default; Dormand-Prince 5(4) with dense output), "dop853"
 (Dormand-Prince 8(5,3)), "rk4" (fixed step h), "newmark" (Newmark-beta on the second-order
 form, beta = 1/4, gamma = 1/2 by default, fixed step h), "hlms" (explicit second-order Adams,
-seed 002 Eq. 7, fixed h), "hlms_pc" (the hybrid predictor-corrector of seed 002 Eq. 10: linear
+Zhang et al. 2012 Eq. 7, fixed h), "hlms_pc" (the hybrid predictor-corrector of Zhang et al. 2012 Eq. 10: linear
 part implicit, loads once per step), "cvode_bdf", "cvode_adams" (SUNDIALS CVODE with a LAPACK
 dense linear solver and the system's Jacobian); rtol (1e-6), atol (1e-9), h, hmax, max_steps
 (per call, 10^7); events (true: stop on every switching function of the system, locate the

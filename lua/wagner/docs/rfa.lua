@@ -9,7 +9,7 @@ method = "roger" (default): Q = A0 + A1 ik + A2 (ik)^2 + sum_j A_{2+j} ik/(ik + 
 D (ik I - R)^-1 E ik with R = -diag(b) (Karpel), D and E by alternating least squares with
 relaxation (relax, default 0.5; max_iter iterations, default 200).
 nlags: lags (per column for Pade; lag states for minimum state); default 2 (4 for minimum
-state). lags: initial lags, default b_j = 1.7 k_max (j/(nlags+1))^2 (seed 000 Eq. 50).
+state). lags: initial lags, default b_j = 1.7 k_max (j/(nlags+1))^2 (Dimitriadis 2008 Eq. 50).
 optimize = true optimises the lags (NLopt BOBYQA on log b; Pade column by column).
 exact_k0 = true makes the fit exact at k = 0 (which must be tabulated). weights: one per k.
 Each element's error is normalised by its largest |Q_ij(k)|; r:info() reports the weighted
@@ -25,7 +25,7 @@ RMS and the maximum, r:errors() every element at every k (docs/methods/rfa.md).]
   { name = "RFA:model", sig = "m = r:model(base)",
     summary = "A wagner.Model with base's M, B, K and the fit's aerodynamics, including the augmented state space for the p-method (P-LS).",
     text = [[States x = (eta, eta', lag states): n per lag for Roger, one per lag and column for
-Pade, nlags for minimum state (seed 000 Eqs. 51-52; docs/methods/rfa.md).]] },
+Pade, nlags for minimum state (Dimitriadis 2008 Eqs. 51-52; docs/methods/rfa.md).]] },
   { name = "RFA:close", sig = "r:close()", summary = "Frees the fit now (safe to call twice).", text = "" },
   { name = "RFA:__tostring", sig = "print(r)", summary = "Method, sizes, lag states and the errors on one line.", text = "" },
 }

@@ -11,7 +11,7 @@ method: "all" (default; the regularization network, one centre per sample, m = N
 distinct samples drawn with seed), "kmeans" (Lloyd's iteration from a k-means++ start, at most
 max_iter = 100 iterations; the old name kmeans_maxit still works, deprecated), "ols" (orthogonal least squares forward selection, multi-output
 error-reduction ratio). centres = m (1..N) is required for the last three and refused for "all".
-sigma: the spread in normalised units; default sigma_scale * d_max / sqrt(2 m) (seed 002's rule,
+sigma: the spread in normalised units; default sigma_scale * d_max / sqrt(2 m) (Zhang et al.'s (2012) rule,
 sigma_scale = 1), d_max the largest distance between the centres (between all samples for OLS).
 The rule is often too narrow for smooth maps: try sigma_scale = 2 to 4, choosing by held-out
 error (wagner.rbf.centre_sweep{sigma_scales = ...}); docs/methods/rbf.md has measurements.
@@ -187,7 +187,7 @@ wagner.rom.interrupted().]] },
   { name = "wagner.rom.flutter_speed", sig = "vf = wagner.rom.flutter_speed{section =, loads =, lo =, hi =, steps =, alpha0 = 0.01, tol = 1e-4}",
     summary = "The V* where the coupled free response turns from decaying to growing, by bisection on wagner.rom.growth_rate.", text = "" },
   { name = "wagner.rom.workflow", sig = "res = wagner.rom.workflow{section =, loads =, train = {sub =, sup =}, network = {...}, select_vstars =, sweep_vstars =, sweep = {steps =, alpha0 =, t_skip =}}",
-    summary = "Seed 002 Fig. 3 in one call: the full-order LCO sweep, the self-excited training signal, the network trained and selected on closed-loop LCOs, and the ROM sweep, with their times.",
+    summary = "Zhang et al. 2012 Fig. 3 in one call: the full-order LCO sweep, the self-excited training signal, the network trained and selected on closed-loop LCOs, and the ROM sweep, with their times.",
     text = [[network holds the wagner.rom.train options (m, n, method, centres, sigmas, linear, ...).
 res = {full = rows, rom = rows, net =, report =, records =, full_seconds =, train_seconds =,
 rom_seconds =, max_amp_error =, max_freq_error =}; the full-order LCOs at select_vstars count as

@@ -30,7 +30,7 @@ Unknown fields are refused. Coordinates are eta = (h [m, down], alpha [rad, nose
 [, beta [rad, trailing edge down]]); Q(ik) holds (-L, M_alpha [, M_beta]) per unit q and unit
 eta. Time-domain states: x = (eta, eta', w), w = (w1, w2) pitch, (w3, w4) plunge lags as in
 Lee et al. (then w5, w6 of the flap); in the time s = V t / b the 2-DOF Wagner model is the
-8-state system of Lee et al. (seed 000 appendix). Mach must be 0 (incompressible). Bundled
+8-state system of Lee et al. (Dimitriadis 2008 appendix). Mach must be 0 (incompressible). Bundled
 parameter sets: wagner.model.section(wagner.data.load("lee_airfoil")) (flutter at
 U* = 6.2851) and "hodges_pierce_section".]==] },
 

@@ -3,14 +3,14 @@
 -- a trailing-edge control surface), as the plunge-pitch section of
 --
 --   [L98] G. Looye, "Basics of Aeroelasticity and Flutter Analysis", DLR Oberpfaffenhofen lecture,
---         1998 (seed 004): equations of motion, torsional divergence, control reversal, and the
+--         1998: equations of motion, torsional divergence, control reversal, and the
 --         BACT numbers qD = 3000 / (3.556 * 1.333 * 1.490) = 424.8 psf = 20.34 kPa and
 --         qR = 169 kPa;
 --   [W96] M. R. Waszak, "Modeling the Benchmark Active Control Technology Wind-Tunnel Model for
 --         Application to Flutter Suppression", AIAA-96-3437, 1996 (Looye's source).
 --
 -- Provenance of each number (field `provenance` below):
---   "L98"   printed in seed 004 (K_theta, S, c, CM_alpha and the two published pressures);
+--   "L98"   printed in Looye 1998 (K_theta, S, c, CM_alpha and the two published pressures);
 --   "W96?"  Waszak's value as recalled for this file; the seed's copy has no table of them and
 --           the original could not be consulted here. They do not enter q_D at all, and enter
 --           q_R only through CL_alpha and CL_delta, whose ratio the seed's q_R then fixes
@@ -77,7 +77,7 @@ return {
   name = "bact",
   title = "Benchmark Active Controls Technology wind-tunnel model (plunge, pitch, trailing-edge control)",
   references = {
-    L98 = "G. Looye, Basics of Aeroelasticity and Flutter Analysis, DLR lecture, 1998 (seed 004)",
+    L98 = "G. Looye, Basics of Aeroelasticity and Flutter Analysis, DLR lecture, 1998",
     W96 = "M. R. Waszak, Modeling the Benchmark Active Control Technology Wind-Tunnel Model for "
        .. "Application to Flutter Suppression, AIAA-96-3437, 1996",
   },
