@@ -87,6 +87,15 @@ function json.encode(value, opts)
   return dkjson.encode(value, { indent = opts and opts.indent or false, keyorder = keys })
 end
 
+--- json.plain(v) -> a copy of a decoded value without dkjson's metatables on its tables (so it
+-- saves again with exact digits, and the C side sees plain tables).
+function json.plain(v)
+  if type(v) ~= "table" then return v end
+  local c = {}
+  for k, x in pairs(v) do c[k] = json.plain(x) end
+  return c
+end
+
 --- json.decode(s) -> value; raises "wagner.json.decode: <reason> at position N" on bad input.
 function json.decode(s)
   if type(s) ~= "string" then

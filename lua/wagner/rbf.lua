@@ -207,13 +207,7 @@ function M.load(path)
   end
   -- dkjson marks decoded tables with metatables; plain copies save again exactly (json.lua
   -- writes exact digits only in tables without a metatable)
-  local function plain(v)
-    if type(v) ~= "table" then return v end
-    local c = {}
-    for k, x in pairs(v) do c[k] = plain(x) end
-    return c
-  end
-  local meta = plain(t.metadata)
+  local meta = json.plain(t.metadata)
   if meta ~= nil and type(meta) ~= "table" then meta = { value = meta } end
   return net, meta or {}
 end

@@ -80,12 +80,7 @@ function Trajectory.csv(tr, path, opts)
 end
 
 -- dkjson marks decoded tables with metatables; plain copies for the C side
-local function plain(v)
-  if type(v) ~= "table" then return v end
-  local c = {}
-  for k, x in pairs(v) do c[k] = plain(x) end
-  return c
-end
+local plain = json.plain
 
 --- wagner.ode.load(path) -> Trajectory, from a file written by Trajectory:save.
 function M.load(path)

@@ -4,22 +4,12 @@
 -- exact-Theodorsen point of the same section by the p-k method (a second method; 2.183915,
 -- docs/methods/flutter.md), and the Goland wing's tabulated Q(ik) against its p-k crossing.
 local wg = require "wagner"
-local M = wg.mat
 
 local function rel(a, b) return math.abs(a - b) / math.abs(b) end
 
-local UH = 0.937649312075 -- Routh-Hurwitz boundary of the quasi-steady section, rho = 2
-local function hp_quasi_steady()
-  local mu, a, xa, r2, sig = 20, -0.2, 0.1, 0.24, 0.4
-  local ca, cb = 0.5 + a, 0.5 - a
-  local A0 = M { { 0, 1 }, { 0, -ca } }
-  local A1 = M { { 2, 1 + 2 * cb }, { -2 * ca, cb * (1 - 2 * ca) } }
-  local A2 = M { { 1, -a }, { -a, 1 / 8 + a * a } }
-  return wg.model.polynomial {
-    M = M { { 1, xa }, { xa, r2 } }, K = M { { sig ^ 2, 0 }, { 0, r2 } },
-    Q = { -2 / mu * A0, -1 / mu * A1, -1 / mu * A2 }, bref = 1, rho = 2,
-  }
-end
+local testutil = require "testutil"
+local UH = testutil.HP_UF
+local hp_quasi_steady = testutil.hp_section
 
 describe("wagner.flutter.det", function()
   it("finds the Routh-Hurwitz flutter point of the quasi-steady section", function()

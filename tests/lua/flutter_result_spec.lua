@@ -2,23 +2,13 @@
 -- warnings), to_table / from_table and save / load bit for bit, refused files, and the warning
 -- for a path that starts above its flutter speed.
 local wg = require "wagner"
-local M = wg.mat
 
--- The Hodges & Pierce section of tests/lua/flutter_spec.lua (quasi-steady aerodynamics, rho = 2
+-- The Hodges & Pierce section (testutil.hp_section: quasi-steady aerodynamics, rho = 2
 -- so speeds are U*), whose flutter boundary U_F = 0.937649312075 comes from the Routh-Hurwitz
 -- determinant of its characteristic quartic (tests/c/test_flutter.c), independently of the solvers.
-local UH = 0.937649312075
-local function hp_section()
-  local mu, a, xa, r2, sig = 20, -0.2, 0.1, 0.24, 0.4
-  local ca, cb = 0.5 + a, 0.5 - a
-  local A0 = M { { 0, 1 }, { 0, -ca } }
-  local A1 = M { { 2, 1 + 2 * cb }, { -2 * ca, cb * (1 - 2 * ca) } }
-  local A2 = M { { 1, -a }, { -a, 1 / 8 + a * a } }
-  return wg.model.polynomial {
-    M = M { { 1, xa }, { xa, r2 } }, K = M { { sig ^ 2, 0 }, { 0, r2 } },
-    Q = { -2 / mu * A0, -1 / mu * A1, -1 / mu * A2 }, bref = 1, rho = 2,
-  }
-end
+local testutil = require "testutil"
+local UH = testutil.HP_UF
+local hp_section = testutil.hp_section
 
 local function tmpfile(text)
   local p = os.tmpname()

@@ -4,15 +4,7 @@
 local wg = require "wagner"
 local core = require "wagner.core"
 
-local function nf()
-  return wg.system {
-    nx = 2, params = { mu = -0.5, w = 2 }, names = { "x", "y" },
-    f = function(_, x, p)
-      local r2 = x[1] ^ 2 + x[2] ^ 2
-      return { p.mu * x[1] - p.w * x[2] - x[1] * r2, p.w * x[1] + p.mu * x[2] - x[2] * r2 }
-    end,
-  }
-end
+local function nf() return require("testutil").hopf_nf() end
 
 -- runs Lua code in a fresh wagner executable and returns its merged output
 local function run(code)

@@ -47,4 +47,42 @@ function M.read_csv_rows(path)
   return rows
 end
 
+--- The quickstart's section (Hodges & Pierce parameters, quasi-steady aerodynamics C(k) = 1)
+-- with density 2 so that q = V^2 and speeds are U*; its flutter boundary M.HP_UF comes from the
+-- Routh-Hurwitz determinant of its characteristic quartic (tests/c/test_flutter.c bisects it to
+-- 1e-14), independently of the solvers.
+M.HP_UF = 0.937649312075
+function M.hp_section()
+  local wg = require "wagner"
+  local Mt = wg.mat
+  local mu, a, xa, r2, sig = 20, -0.2, 0.1, 0.24, 0.4
+  local ca, cb = 0.5 + a, 0.5 - a
+  local A0 = Mt { { 0, 1 }, { 0, -ca } }
+  local A1 = Mt { { 2, 1 + 2 * cb }, { -2 * ca, cb * (1 - 2 * ca) } }
+  local A2 = Mt { { 1, -a }, { -a, 1 / 8 + a * a } }
+  return wg.model.polynomial {
+    M = Mt { { 1, xa }, { xa, r2 } }, K = Mt { { sig ^ 2, 0 }, { 0, r2 } },
+    Q = { -2 / mu * A0, -1 / mu * A1, -1 / mu * A2 }, bref = 1, rho = 2,
+  }
+end
+
+--- The Hopf normal form x' = mu x - w y - x r^2, y' = w x + mu y - y r^2 (w = 2) as a Lua
+-- system, with its analytic Jacobian when with_jac: the equilibrium 0 has eigenvalues
+-- mu +- i w (Hopf at mu = 0, l1 < 0); for mu > 0 the LCO has radius sqrt(mu), period pi.
+function M.hopf_nf(with_jac)
+  local wg = require "wagner"
+  return wg.system {
+    nx = 2, params = { mu = -0.5, w = 2 }, names = { "x", "y" },
+    f = function(_, x, p)
+      local r2 = x[1] ^ 2 + x[2] ^ 2
+      return { p.mu * x[1] - p.w * x[2] - x[1] * r2, p.w * x[1] + p.mu * x[2] - x[2] * r2 }
+    end,
+    jac = with_jac and function(_, x, p)
+      local a, b = x[1], x[2]
+      return { { p.mu - 3 * a * a - b * b, -p.w - 2 * a * b },
+               { p.w - 2 * a * b, p.mu - a * a - 3 * b * b } }
+    end or nil,
+  }
+end
+
 return M

@@ -191,6 +191,8 @@ and print as "1+2i". They are immutable.]] },
   -- {=== json
   { name = "wagner.json.encode", sig = "s = wagner.json.encode(value [, {indent = true}])",
     summary = "JSON text of a Lua value (keys sorted; NaN/Inf refused with the key's path).", text = "" },
+  { name = "wagner.json.plain", sig = "t = wagner.json.plain(v)",
+    summary = "A copy of a decoded value whose tables have no metatables (dkjson marks decoded objects and arrays), so it encodes again with exact digits.", text = "" },
   { name = "wagner.json.decode", sig = "v = wagner.json.decode(s)",
     summary = "The Lua value of a JSON text; errors give the position.", text = "" },
 }
