@@ -995,7 +995,22 @@ static int l_branch_from(lua_State *L) {
       lua_getfield(L, t, arr[a]);
       if (!lua_istable(L, -1) || (int)luaL_len(L, -1) != nx)
         return wg_error(L, fn, "points[%ld].%s must list %d numbers", k, arr[a], nx);
+      for (int i = 1; i <= nx; i++) {
+        if (lua_geti(L, -1, i) != LUA_TNUMBER)
+          return wg_error(L, fn, "points[%ld].%s[%d] must be a number, got %s", k, arr[a], i,
+                          luaL_typename(L, -1));
+        lua_pop(L, 1);
+      }
       lua_pop(L, 1);
+    }
+    if (lua_getfield(L, t, "mu") == LUA_TTABLE) { /* multipliers: pairs {re, im} */
+      for (int i = 1; i <= nx && i <= (int)luaL_len(L, -1); i++) {
+        int ok = lua_geti(L, -1, i) == LUA_TTABLE && lua_geti(L, -1, 1) == LUA_TNUMBER &&
+                 lua_geti(L, -2, 2) == LUA_TNUMBER;
+        if (!ok)
+          return wg_error(L, fn, "points[%ld].mu[%d] must be a pair {re, im} of numbers", k, i);
+        lua_pop(L, 3);
+      }
     }
     lua_settop(L, t - 1);
   }

@@ -71,6 +71,14 @@ describe("bounded work", function()
     assert.truthy(msg:find("wagner.cont.load: '", 1, true), msg)
     assert.truthy(msg:find("field 'nx' must be in [1, 100000], got 22147483648", 1, true), msg)
     assert.is_nil(msg:find("branch_from", 1, true))
+    -- found by the branch_json harness in CI: a multiplier that is not a pair raised the raw
+    -- "attempt to index a number value"; an entry of x that is not a number was read as 0
+    ok, msg = load('{"format":"wagner.Branch/1","nx":1,"param":"mu","points":[{"x":[1],"max":[1],"min":[1],"mu":[1],"p":0.1,"T":3}]}')
+    assert.is_false(ok)
+    assert.truthy(msg:find("points[1].mu[1] must be a pair {re, im} of numbers", 1, true), msg)
+    ok, msg = load('{"format":"wagner.Branch/1","nx":1,"param":"mu","points":[{"x":["a"],"max":[1],"min":[1],"p":0.1,"T":3}]}')
+    assert.is_false(ok)
+    assert.truthy(msg:find("points[1].x[1] must be a number, got string", 1, true), msg)
     -- found by the branch_csv harness: a CSV cut after its first line
     ok, msg = load("# wagner.Branch/1 kind=lco param=mu\n")
     assert.is_false(ok)
