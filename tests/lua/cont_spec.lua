@@ -4,20 +4,7 @@
 -- mu > 0 the LCO has radius sqrt(mu), period pi and nontrivial multiplier exp(-2 mu pi).
 local wg = require "wagner"
 
-local function nf(with_jac)
-  return wg.system {
-    nx = 2, params = { mu = -0.5, w = 2 }, names = { "x", "y" },
-    f = function(_, x, p)
-      local r2 = x[1] ^ 2 + x[2] ^ 2
-      return { p.mu * x[1] - p.w * x[2] - x[1] * r2, p.w * x[1] + p.mu * x[2] - x[2] * r2 }
-    end,
-    jac = with_jac and function(_, x, p)
-      local a, b = x[1], x[2]
-      return { { p.mu - 3 * a * a - b * b, -p.w - 2 * a * b },
-               { p.w - 2 * a * b, p.mu - a * a - 3 * b * b } }
-    end or nil,
-  }
-end
+local nf = require("testutil").hopf_nf -- the system above (analytic Jacobian with nf(true))
 
 describe("wagner.cont on a Hopf normal form", function()
   it("continues the fixed point of the Poincare map on y = 0 with the closed-form radius, return time and multiplier", function()
