@@ -38,7 +38,12 @@ C
 cc -o "$prefix/prog" "$prefix/prog.c" $(pkg-config --cflags --libs wagner)
 out=$(LD_LIBRARY_PATH="$libdir" "$prefix/prog")
 [ "$out" = "det 10 matrix is singular" ] || { echo "shared: $out"; exit 1; }
-LD_LIBRARY_PATH="$libdir" ldd "$prefix/prog" | grep -q "$libdir/libwagner.so" || { echo "prog is not linked to the installed libwagner.so"; exit 1; }
+# (ldd's output is read whole: `ldd | grep -q` under pipefail fails when grep stops reading early)
+deps=$(LD_LIBRARY_PATH="$libdir" ldd "$prefix/prog")
+case "$deps" in
+  *"$libdir/libwagner.so"*) ;;
+  *) echo "prog is not linked to the installed libwagner.so:"; echo "$deps"; exit 1 ;;
+esac
 cc -o "$prefix/prog_static" "$prefix/prog.c" -I"$prefix/include" "$libdir/libwagner.a" \
    $(pkg-config --libs --static wagner | sed "s/-lwagner//")
 out=$("$prefix/prog_static")
